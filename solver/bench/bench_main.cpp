@@ -48,6 +48,7 @@ using json = nlohmann::ordered_json;
 using lbde::lb::KernelIsa;
 using lbde::lb::StoreMode;
 namespace bench = lbde::bench;
+namespace lb = lbde::lb;
 
 struct Settings {
   bool smoke = false;
@@ -73,9 +74,18 @@ std::string now_iso() {
   return buf;
 }
 
-const char* mode_name(StoreMode m) {
-  return m == StoreMode::ordinary ? "ordinary" : m == StoreMode::streaming ? "streaming" : "automatic";
-}
+// How a lattice benchmark stores and streams: in place (AA pattern), two lattices with ordinary or
+// with streaming stores, or what a solver run chooses (automatic: in place where the boundaries
+// allow it, else two lattices with automatic stores).
+struct Scheme {
+  const char* name;
+  lb::Storage storage;
+  StoreMode store;
+};
+constexpr Scheme kInPlace{"in_place", lb::Storage::in_place, StoreMode::automatic};
+constexpr Scheme kOrdinary{"ordinary", lb::Storage::two_lattice, StoreMode::ordinary};
+constexpr Scheme kStreaming{"streaming", lb::Storage::two_lattice, StoreMode::streaming};
+constexpr Scheme kAutomatic{"automatic", lb::Storage::automatic, StoreMode::automatic};
 
 // ---- registry and results -------------------------------------------------------------------
 
@@ -202,26 +212,35 @@ Timing lattice_timing(const Settings& s, double cells, int reps) {
   return s.smoke ? Timing{1, iterations_for(cells, 1e8, 0.003)} : Timing{reps, iterations_for(cells, 1e8, 0.03)};
 }
 
+// Traffic model of one step of the scene's sweep (in place or two lattices).
+lb::SweepTraffic traffic_of(const lb::Fluid& f) {
+  const auto& lat = f.lattice();
+  return f.in_place() ? lb::sweep_traffic_in_place(lat) : lb::sweep_traffic(lat, f.sweep().streaming(lat));
+}
+
 void lattice_benchmark(const std::string& group, const std::vector<int>& threads, const std::string& kernel,
-                       StoreMode mode, int n, const Timing& t, KernelIsa isa = KernelIsa::automatic) {
+                       const Scheme& scheme, int n, const Timing& t, KernelIsa isa = KernelIsa::automatic) {
   for (const int th : threads) {
-    json params = {{"kernel", kernel}, {"store", mode_name(mode)}, {"n", n}, {"threads", th}};
+    json params = {{"kernel", kernel}, {"store", scheme.name}, {"n", n}, {"threads", th}};
     if (group == "isa") params["isa"] = isa == KernelIsa::baseline ? "baseline" : "automatic";
     add(group, params, t,
         [=](benchmark::State& st) {
-          std::string key = "periodic/" + kernel + "/" + mode_name(mode) + "/" + std::to_string(n);
+          std::string key = "periodic/" + kernel + "/" + scheme.name + "/" + std::to_string(n);
           if (isa == KernelIsa::baseline) key += "/baseline";
-          auto& sc = g_cache.get<bench::Scene>(key, [&] { return bench::make_periodic(n, n, kernel, mode, isa); });
+          auto& sc = g_cache.get<bench::Scene>(
+              key, [&] { return bench::make_periodic(n, n, kernel, scheme.store, isa, scheme.storage); });
           set_threads(th);
           for (auto _ : st) sc.fluid->step();
           const auto& lat = sc.fluid->lattice();
-          const bool nt = sc.fluid->sweep().streaming(lat);
-          const auto traffic = lbde::lb::sweep_traffic(lat, nt);
+          const bool in_place = sc.fluid->in_place();
+          const bool nt = !in_place && sc.fluid->sweep().streaming(lat);
+          const auto traffic = traffic_of(*sc.fluid);
           st.counters["cells"] = double(lat.cells());
           st.counters["streaming"] = nt;
+          st.counters["in_place"] = in_place;
           st.counters["runtime_dispatch"] = sc.fluid->sweep().isa().find("run-time") != std::string::npos;
           st.counters["bytes_per_update"] = traffic.total() / double(lat.cells());
-          st.counters["working_set_bytes"] = 2.0 * 9.0 * 8.0 * double(lat.padded_size());
+          st.counters["working_set_bytes"] = (in_place ? 1.0 : 2.0) * 9.0 * 8.0 * double(lat.padded_size());
           st.counters["load1"] = load1();
         });
   }
@@ -231,19 +250,19 @@ void register_lattices(const Settings& s) {
   const int n = s.smoke ? 128 : 2048;
   const Timing t = lattice_timing(s, double(n) * n, 20);
   for (const char* kernel : {"bgk", "trt"})
-    for (const StoreMode m : {StoreMode::ordinary, StoreMode::streaming, StoreMode::automatic})
+    for (const Scheme& m : {kInPlace, kOrdinary, kStreaming, kAutomatic})
       lattice_benchmark("periodic", thread_counts(s), kernel, m, n, t);
   const std::vector<int> sizes = s.smoke ? std::vector<int>{32, 64}
                                          : std::vector<int>{64, 128, 256, 362, 512, 724, 1024, 1448, 2048, 2896, 4096};
   for (const int size : sizes)
-    for (const StoreMode m : {StoreMode::ordinary, StoreMode::streaming})
+    for (const Scheme& m : {kInPlace, kOrdinary, kStreaming})
       lattice_benchmark("size_sweep", thread_counts(s), "bgk", m, size, lattice_timing(s, double(size) * size, 10));
   // The row loop's instruction set: the build's own against the run-time choice (AVX-512 or AVX2 on
   // CPUs that have them, in builds without -march=native), in cache and memory-bound, one thread.
   for (const int size : s.smoke ? std::vector<int>{64} : std::vector<int>{256, 2048})
     for (const char* kernel : {"bgk", "trt"})
       for (const KernelIsa isa : {KernelIsa::baseline, KernelIsa::automatic})
-        lattice_benchmark("isa", {1}, kernel, StoreMode::automatic, size, lattice_timing(s, double(size) * size, 10), isa);
+        lattice_benchmark("isa", {1}, kernel, kAutomatic, size, lattice_timing(s, double(size) * size, 10), isa);
 }
 
 std::unique_ptr<bench::Scene> build_scene(const std::string& name, const Settings& s, int threads) {
@@ -293,7 +312,9 @@ void register_scenes(const Settings& s) {
           st.counters["nx"] = lat.nx();
           st.counters["ny"] = lat.ny();
           st.counters["cells"] = double(lat.cells());
-          st.counters["streaming"] = sc.fluid->sweep().streaming(lat);
+          st.counters["streaming"] = !sc.fluid->in_place() && sc.fluid->sweep().streaming(lat);
+          st.counters["in_place"] = sc.fluid->in_place();
+          st.counters["bytes_per_update"] = traffic_of(*sc.fluid).total() / double(lat.cells());
           st.counters["free_disks"] = double(sc.free_disks());
           st.counters["disks"] = sc.engine ? double(sc.engine->size()) : 0.0;
           st.counters["substeps"] = double(sc.substeps());
@@ -340,19 +361,32 @@ json determinism(const Settings& s) {
   };
   const long steps = s.smoke ? 6 : 40;
   {
-    auto a = bench::make_channel(512, 256, StoreMode::streaming), b = bench::make_channel(512, 256, StoreMode::streaming);
+    constexpr auto two = lb::Storage::two_lattice;
+    auto a = bench::make_channel(512, 256, StoreMode::streaming, two), b = bench::make_channel(512, 256, StoreMode::streaming, two);
     run(*a, 1, steps);
     run(*b, 2, steps);
     record("channel 512x256 BGK, streaming stores: 1 vs 2 threads", steps, bench::same_state(*a, *b));
-    auto c = bench::make_channel(512, 256, StoreMode::ordinary);
+    auto c = bench::make_channel(512, 256, StoreMode::ordinary, two);
     run(*c, 2, steps);
     record("channel 512x256 BGK, 2 threads: streaming vs ordinary stores", steps, bench::same_state(*b, *c));
+    auto d = bench::make_channel(512, 256, StoreMode::automatic, lb::Storage::in_place);
+    auto e = bench::make_channel(512, 256, StoreMode::automatic, lb::Storage::in_place);
+    run(*d, 1, steps + 1);
+    run(*e, 2, steps + 1);
+    record("channel 512x256 BGK, in place (AA): 1 vs 2 threads", steps + 1, bench::same_state(*d, *e));
+    run(*c, 2, 1);
+    record("channel 512x256 BGK, 2 threads: in place (AA) vs two lattices", steps + 1, bench::same_state(*e, *c));
   }
   {
-    auto a = bench::make_periodic(384, 256, "trt", StoreMode::streaming), b = bench::make_periodic(384, 256, "trt", StoreMode::streaming);
+    constexpr auto two = lb::Storage::two_lattice;
+    auto a = bench::make_periodic(384, 256, "trt", StoreMode::streaming, KernelIsa::automatic, two);
+    auto b = bench::make_periodic(384, 256, "trt", StoreMode::streaming, KernelIsa::automatic, two);
     run(*a, 1, steps);
     run(*b, 2, steps);
     record("periodic 384x256 TRT, streaming stores: 1 vs 2 threads", steps, bench::same_state(*a, *b));
+    auto c = bench::make_periodic(384, 256, "trt", StoreMode::automatic, KernelIsa::automatic, lb::Storage::in_place);
+    run(*c, 2, steps);
+    record("periodic 384x256 TRT, 2 threads: in place (AA) vs two lattices", steps, bench::same_state(*b, *c));
   }
   {
     const long het_steps = s.smoke ? 3 : 20;

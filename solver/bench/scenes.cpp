@@ -68,13 +68,13 @@ std::size_t Scene::free_disks() const {
 }
 
 std::unique_ptr<Scene> make_periodic(int nx, int ny, const std::string& collision, lb::StoreMode mode,
-                                     lb::KernelIsa isa) {
+                                     lb::KernelIsa isa, lb::Storage storage) {
   auto s = std::make_unique<Scene>();
   s->name = "periodic_" + collision;
   auto sweep = collision == "trt" ? lb::make_trt_sweep(0.8, 3.0 / 16, mode, isa) : lb::make_bgk_sweep(0.8, mode, isa);
   Boundaries b;
   b.push_back(std::make_unique<lb::PeriodicBoundary>(true, true));
-  s->fluid = std::make_unique<lb::Fluid>(nx, ny, std::move(sweep), std::move(b));
+  s->fluid = std::make_unique<lb::Fluid>(nx, ny, std::move(sweep), std::move(b), 0.0, 0.0, storage);
   // A small shear wave keeps the state off equilibrium (values do not change the cost).
   s->fluid->init_equilibrium([&](int, int j, double& rho, double& ux, double& uy) {
     rho = 1.0;
@@ -84,7 +84,7 @@ std::unique_ptr<Scene> make_periodic(int nx, int ny, const std::string& collisio
   return s;
 }
 
-std::unique_ptr<Scene> make_channel(int nx, int ny, lb::StoreMode mode) {
+std::unique_ptr<Scene> make_channel(int nx, int ny, lb::StoreMode mode, lb::Storage storage) {
   auto s = std::make_unique<Scene>();
   s->name = "channel";
   Boundaries b;
@@ -93,7 +93,7 @@ std::unique_ptr<Scene> make_channel(int nx, int ny, lb::StoreMode mode) {
   b.push_back(std::make_unique<lb::ZouHeBoundary>(
       lb::ZouHeBoundary::velocity(lb::Side::Left, parabola(ny, 0.05), std::vector<double>(std::size_t(ny), 0.0))));
   b.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::pressure(lb::Side::Right, 1.0)));
-  s->fluid = std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(0.8, mode), std::move(b));
+  s->fluid = std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(0.8, mode), std::move(b), 0.0, 0.0, storage);
   s->fluid->init_equilibrium(1.0, 0.0, 0.0);
   return s;
 }
@@ -241,17 +241,30 @@ StepSplit SplitStepper::step() {
   const auto t0 = Clock::now();
   if (s_.coupler) s_.coupler->map();
   const auto t1 = Clock::now();
-  f.sweep().run(lat, shadow_.cur_base(), shadow_.next_base(), f.gx(), f.gy());
+  // The fluid's own scheme on the shadow: in place (AA, even and odd sweeps alternating, with the
+  // boundaries' ghost fill after an even sweep) or the two-lattice push sweep.
+  const bool odd = shadow_odd_;
+  if (f.in_place())
+    f.sweep().run_in_place(lat, shadow_.cur_base(), odd, f.gx(), f.gy());
+  else
+    f.sweep().run(lat, shadow_.cur_base(), shadow_.next_base(), f.gx(), f.gy());
   const auto t2 = Clock::now();
   r.mapping = seconds(t0, t1);
   r.collide_stream = seconds(t1, t2);
+  double* target = f.in_place() ? shadow_.cur_base() : shadow_.next_base();
   for (const auto& b : f.boundaries()) {
     const bool link = dynamic_cast<const coupling::ParticleBoundary*>(b.get()) != nullptr;
     const auto a = Clock::now();
-    b->apply(lat, shadow_.next_base(), f.gx(), f.gy());
+    if (f.in_place() && !odd)
+      b->fill_ghosts(lat, target, f.gx(), f.gy());
+    else
+      b->apply(lat, target, f.gx(), f.gy());
     (link ? r.links : r.boundaries) += seconds(a, Clock::now());
   }
-  shadow_.swap();
+  if (f.in_place())
+    shadow_odd_ = !shadow_odd_;
+  else
+    shadow_.swap();
   const auto t3 = Clock::now();
   f.step();
   const auto t4 = Clock::now();

@@ -30,12 +30,15 @@ struct Scene {
 };
 
 // Doubly periodic lattice, fluid at rest with a small uniform velocity ("bgk" or "trt").
+// `storage`: in place (AA) or two lattices (lb::Storage); `mode`: the stores of a two-lattice sweep.
 std::unique_ptr<Scene> make_periodic(int nx, int ny, const std::string& collision,
                                      lb::StoreMode mode = lb::StoreMode::automatic,
-                                     lb::KernelIsa isa = lb::KernelIsa::automatic);
+                                     lb::KernelIsa isa = lb::KernelIsa::automatic,
+                                     lb::Storage storage = lb::Storage::automatic);
 // Channel: halfway bounce-back walls at the bottom and top, a Zou-He parabolic velocity inlet on
 // the left and a Zou-He pressure outlet on the right. BGK, lattice units.
-std::unique_ptr<Scene> make_channel(int nx, int ny, lb::StoreMode mode = lb::StoreMode::automatic);
+std::unique_ptr<Scene> make_channel(int nx, int ny, lb::StoreMode mode = lb::StoreMode::automatic,
+                                    lb::Storage storage = lb::Storage::automatic);
 // Schaefer & Turek (1996) 2D-1 geometry: channel 2.2 m x 0.41 m, a disk of diameter D = 0.1 m at
 // (0.2, 0.2) held fixed through the coupling, parabolic inlet with U_max = 0.3 m/s, nu = 1e-3 m^2/s
 // (Re = 20); `diameter_nodes` nodes across the disk.
@@ -72,6 +75,7 @@ class SplitStepper {
   void hand_over_forces();
   Scene& s_;
   lb::Populations shadow_;
+  bool shadow_odd_ = false;  // in place: the next shadow sweep is the odd one
   std::vector<double> pfx_, pfy_, ptq_;
   bool have_previous_ = false;
 };

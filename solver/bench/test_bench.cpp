@@ -99,24 +99,47 @@ TEST(Sweep, TrafficModelCountsWriteAllocate) {
   EXPECT_LT(nt, 146.0);  // the partial head and tail lines of each row are written ordinarily
   EXPECT_GE(ord, 216.0);
   EXPECT_LT(ord, 218.0);
+  const double aa = lb::sweep_traffic_in_place(lat).total() / cells;  // read once, written back once
+  EXPECT_GE(aa, 144.0);
+  EXPECT_LT(aa, 146.0);
 }
 
 TEST(Determinism, FluidStepsBitwiseIdenticalWithOneAndTwoThreads) {
-  // 256 x 128 = 32768 nodes: above the sweep's threading threshold; both store paths.
-  for (const auto mode : {lb::StoreMode::ordinary, lb::StoreMode::streaming}) {
-    auto a = bench::make_channel(256, 128, mode), b = bench::make_channel(256, 128, mode);
+  // 256 x 128 = 32768 nodes: above the sweep's threading threshold; both store paths of the
+  // two-lattice sweep and the in-place (AA) one, ending in its swapped layout (31 steps).
+  using lb::Storage;
+  using lb::StoreMode;
+  const std::pair<StoreMode, Storage> schemes[] = {{StoreMode::ordinary, Storage::two_lattice},
+                                                   {StoreMode::streaming, Storage::two_lattice},
+                                                   {StoreMode::automatic, Storage::in_place}};
+  for (const auto& [mode, storage] : schemes) {
+    auto a = bench::make_channel(256, 128, mode, storage), b = bench::make_channel(256, 128, mode, storage);
+    ASSERT_EQ(a->fluid->in_place(), storage == Storage::in_place);
     set_threads(1);
-    for (int s = 0; s < 30; ++s) a->step();
+    for (int s = 0; s < 31; ++s) a->step();
     set_threads(2);
-    for (int s = 0; s < 30; ++s) b->step();
+    for (int s = 0; s < 31; ++s) b->step();
     EXPECT_TRUE(bench::same_state(*a, *b));
-    auto c = bench::make_periodic(256, 128, "trt", mode), d = bench::make_periodic(256, 128, "trt", mode);
+    auto c = bench::make_periodic(256, 128, "trt", mode, lb::KernelIsa::automatic, storage);
+    auto d = bench::make_periodic(256, 128, "trt", mode, lb::KernelIsa::automatic, storage);
     set_threads(1);
-    for (int s = 0; s < 30; ++s) c->step();
+    for (int s = 0; s < 31; ++s) c->step();
     set_threads(2);
-    for (int s = 0; s < 30; ++s) d->step();
+    for (int s = 0; s < 31; ++s) d->step();
     EXPECT_TRUE(bench::same_state(*c, *d));
   }
+  set_threads(1);
+}
+
+TEST(Determinism, InPlaceAndTwoLatticesGiveTheSameBits) {
+  set_threads(2);
+  auto a = bench::make_channel(256, 128, lb::StoreMode::streaming, lb::Storage::two_lattice);
+  auto b = bench::make_channel(256, 128, lb::StoreMode::automatic, lb::Storage::in_place);
+  for (int s = 0; s < 31; ++s) {
+    a->step();
+    b->step();
+  }
+  EXPECT_TRUE(bench::same_state(*a, *b));
   set_threads(1);
 }
 

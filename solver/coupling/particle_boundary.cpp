@@ -82,20 +82,28 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
 }
 
 void ParticleBoundary::apply(const lb::Lattice& lat, double* fn, double, double) {
+  exchange(fn, lb::StreamedLayout{lat.padded_size(), lat});
+}
+
+void ParticleBoundary::fill_ghosts(const lb::Lattice& lat, double* f, double, double) {
+  exchange(f, lb::SwappedLayout{lat.padded_size(), lat});
+}
+
+template <class Layout>
+void ParticleBoundary::exchange(double* fn, const Layout& at) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t n = lat.padded_size();
   const std::size_t nd = disks_.size();
   fx_.assign(nd, 0.0);
   fy_.assign(nd, 0.0);
   tq_.assign(nd, 0.0);
   double mass = 0.0;
   // Links are grouped by disk, so each disk's sums run in a fixed order: deterministic.
-  // Push streaming has already run: the post-collision f_m(x, t+) of node x now sits at x + e_m.
+  // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
+  // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
   for (const BoundaryLink& L : links_) {
     const int k = L.k, o = D2Q9::opp[k];
-    const std::ptrdiff_t sh = lat.shift(k);
-    // f_k(x_FB, t+): the FB node's post-collision population towards the SB node, streamed into it.
-    const double fk = fn[k * n + L.p + sh];
+    // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
+    const double fk = fn[at.post(k, L.p)];
     // Boundary velocity at the wall point x_FB + q e_k, V_b = v + omega x r (paper eq. 6; simple: q = 1/2).
     const double q = L.q;
     const double wx = L.i + q * D2Q9::ex[k], wy = L.j + q * D2Q9::ey[k];
@@ -104,7 +112,7 @@ void ParticleBoundary::apply(const lb::Lattice& lat, double* fn, double, double)
     const double eu = D2Q9::ex[k] * ubx + D2Q9::ey[k] * uby;
     // Density of the FB node: the sum of its post-collision populations (now one step away).
     double rho = 0.0;
-    for (int m = 0; m < D2Q9::Q; ++m) rho += fn[m * n + L.p + lat.shift(m)];
+    for (int m = 0; m < D2Q9::Q; ++m) rho += fn[at.post(m, L.p)];
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
     const double alpha = 3.0 * D2Q9::w[k] * rho;
@@ -116,15 +124,14 @@ void ParticleBoundary::apply(const lb::Lattice& lat, double* fn, double, double)
     } else if (q < 0.5) {
       // f_o(x_FB, t+1) = 2q f_k(x_FB, t+) + (1 - 2q) f_k(x_FB - e_k, t+) + moving term
       // (Bouzidi, Firdaouss & Lallemand 2001, linear, q < 1/2; moving-wall term: Lallemand & Luo 2003).
-      // f_k(x_FB - e_k, t+) has streamed into x_FB.
-      fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[k * n + L.p] + moving;
+      // f_k(x_FB - e_k, t+) is the population k entering x_FB.
+      fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[at.entering(k, L.p)] + moving;
     } else {
       // f_o(x_FB, t+1) = [f_k(x_FB, t+) + (2q - 1) f_o(x_FB, t+) + moving term] / (2q)
-      // (Bouzidi et al. 2001, linear, q >= 1/2; moving-wall term / 2q: Lallemand & Luo 2003). f_o(x_FB, t+) has
-      // streamed into x_FB - e_k.
-      fo = (fk + (2.0 * q - 1.0) * fn[o * n + L.p - sh] + moving) / (2.0 * q);
+      // (Bouzidi et al. 2001, linear, q >= 1/2; moving-wall term / 2q: Lallemand & Luo 2003).
+      fo = (fk + (2.0 * q - 1.0) * fn[at.post(o, L.p)] + moving) / (2.0 * q);
     }
-    fn[o * n + L.p] = fo;
+    fn[at.entering(o, L.p)] = fo;  // f_o(x_FB, t + dt), the population entering x_FB from the wall
     mass += fo - fk;  // f_k left the fluid into the SB node, f_o entered it
     // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et
     // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).

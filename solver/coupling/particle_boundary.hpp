@@ -45,6 +45,9 @@ class ParticleBoundary final : public lb::Boundary {
   void rebuild_links(const lb::Lattice& lat, const std::vector<NodeChange>& changes);
   // Bounce-back on every link and the force/torque sums of this step.
   void apply(const lb::Lattice& lat, double* fn, double gx, double gy) override;
+  // The same links, forces and torques for the in-place (AA) fluid after its even sweep.
+  void fill_ghosts(const lb::Lattice& lat, double* f, double gx, double gy) override;
+  bool in_place_ready() const override { return true; }
   lb::BoundaryStage stage() const override { return lb::BoundaryStage::Wall; }
   std::string describe() const override;
 
@@ -63,6 +66,8 @@ class ParticleBoundary final : public lb::Boundary {
   double apply_seconds() const { return apply_s_; }
 
  private:
+  template <class Layout>
+  void exchange(double* f, const Layout& at);
   const SolidMap& map_;
   const DiskGeometry& disks_;
   BounceBack scheme_;

@@ -5,7 +5,15 @@
 namespace lbde::lb {
 
 void WallBoundary::apply(const Lattice& lat, double* fn, double, double) {
-  const std::size_t n = lat.padded_size();
+  bounce(lat, fn, StreamedLayout{lat.padded_size(), lat});
+}
+
+void WallBoundary::fill_ghosts(const Lattice& lat, double* f, double, double) {
+  bounce(lat, f, SwappedLayout{lat.padded_size(), lat});
+}
+
+template <class Layout>
+void WallBoundary::bounce(const Lattice& lat, double* f, const Layout& at) const {
   const SideFrame fr(side_, lat);
   const bool moving = ux_ != 0.0 || uy_ != 0.0;
   constexpr int incoming[3] = {1, 5, 8};  // local directions entering through the side
@@ -15,18 +23,17 @@ void WallBoundary::apply(const Lattice& lat, double* fn, double, double) {
     const std::size_t p = lat.index(i, j);
     double rho = 1.0;
     if (moving) {
-      // Density of the node: the sum of its post-collision populations, which streaming has just
-      // carried to p + e_k (the collision conserved mass).
+      // Density of the node: the sum of its post-collision populations (the collision conserved mass).
       rho = 0.0;
-      for (int k = 0; k < D2Q9::Q; ++k) rho += fn[k * n + p + lat.shift(k)];
+      for (int k = 0; k < D2Q9::Q; ++k) rho += f[at.post(k, p)];
     }
     for (int kl : incoming) {
       const int k = fr.global(kl), o = D2Q9::opp[k];
-      // The node's own outgoing population, bounced back at mid-link: it was pushed to p - e_k.
-      double v = fn[o * n + p - lat.shift(k)];
+      // The node's own outgoing population o, bounced back at mid-link.
+      double v = f[at.post(o, p)];
       // Ladd (1994) / paper eq. (6): f_k = f_opp(k)(t+) + 2 alpha (u_w . e_k), alpha = 3 w rho (C = 1).
       if (moving) v += 6.0 * D2Q9::w[k] * rho * (D2Q9::ex[k] * ux_ + D2Q9::ey[k] * uy_);
-      fn[k * n + p] = v;
+      f[at.entering(k, p)] = v;
     }
   }
 }

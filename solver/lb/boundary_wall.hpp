@@ -11,10 +11,14 @@ class WallBoundary final : public Boundary {
   // (ux, uy): wall velocity in lattice units (only its tangential part is meaningful).
   WallBoundary(Side side, double ux = 0.0, double uy = 0.0) : side_(side), ux_(ux), uy_(uy) {}
   void apply(const Lattice& lat, double* fn, double gx, double gy) override;
+  void fill_ghosts(const Lattice& lat, double* f, double gx, double gy) override;
+  bool in_place_ready() const override { return true; }
   BoundaryStage stage() const override { return BoundaryStage::Wall; }
   std::string describe() const override;
 
  private:
+  template <class Layout>
+  void bounce(const Lattice& lat, double* f, const Layout& at) const;
   Side side_;
   double ux_, uy_;
 };

@@ -20,7 +20,15 @@ ZouHeBoundary ZouHeBoundary::velocity(Side side, std::vector<double> ux, std::ve
 }
 
 void ZouHeBoundary::apply(const Lattice& lat, double* fn, double gx, double gy) {
-  const std::size_t n = lat.padded_size();
+  close(lat, fn, gx, gy, StreamedLayout{lat.padded_size(), lat});
+}
+
+void ZouHeBoundary::fill_ghosts(const Lattice& lat, double* f, double gx, double gy) {
+  close(lat, f, gx, gy, SwappedLayout{lat.padded_size(), lat});
+}
+
+template <class Layout>
+void ZouHeBoundary::close(const Lattice& lat, double* fn, double gx, double gy, const Layout& at) const {
   const SideFrame fr(side_, lat);
   if (!is_pressure_ && int(ux_.size()) != fr.length)
     throw std::logic_error("Zou-He velocity profile length does not match the side");
@@ -33,7 +41,7 @@ void ZouHeBoundary::apply(const Lattice& lat, double* fn, double gx, double gy) 
     fr.node(lat, s, i, j);
     const std::size_t p = lat.index(i, j);
     double f[D2Q9::Q];
-    for (int k = 0; k < D2Q9::Q; ++k) f[k] = fn[g[k] * n + p];
+    for (int k = 0; k < D2Q9::Q; ++k) f[k] = fn[at.entering(g[k], p)];
     // Known part of the mass balance: S = f0 + f2 + f4 + 2 (f3 + f6 + f7)   (Zou & He 1997, eq. 19)
     const double S = f[0] + f[2] + f[4] + 2.0 * (f[3] + f[6] + f[7]);
     double rho, ut, jn;
@@ -56,9 +64,9 @@ void ZouHeBoundary::apply(const Lattice& lat, double* fn, double gx, double gy) 
     f[1] = f[3] + (2.0 / 3.0) * jn;
     f[5] = f[7] - 0.5 * (f[2] - f[4]) + jn / 6.0 + 0.5 * jt;
     f[8] = f[6] + 0.5 * (f[2] - f[4]) + jn / 6.0 - 0.5 * jt;
-    fn[g[1] * n + p] = f[1];
-    fn[g[5] * n + p] = f[5];
-    fn[g[8] * n + p] = f[8];
+    fn[at.entering(g[1], p)] = f[1];
+    fn[at.entering(g[5], p)] = f[5];
+    fn[at.entering(g[8], p)] = f[8];
   }
 }
 

@@ -17,12 +17,16 @@ class ZouHeBoundary final : public Boundary {
   static ZouHeBoundary velocity(Side side, std::vector<double> ux, std::vector<double> uy);
 
   void apply(const Lattice& lat, double* fn, double gx, double gy) override;
+  void fill_ghosts(const Lattice& lat, double* f, double gx, double gy) override;
+  bool in_place_ready() const override { return true; }
   BoundaryStage stage() const override { return BoundaryStage::Open; }
   std::string describe() const override;
   Side side() const { return side_; }
 
  private:
   ZouHeBoundary(Side side, bool is_pressure) : side_(side), is_pressure_(is_pressure) {}
+  template <class Layout>
+  void close(const Lattice& lat, double* f, double gx, double gy, const Layout& at) const;
   Side side_;
   bool is_pressure_;
   double rho_ = 1.0;

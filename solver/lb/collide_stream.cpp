@@ -77,18 +77,19 @@ struct alignas(64) RowBuffer {
   double v[Q][kLine + kChunk];  // v[k][kLine + ii]: node i0 + ii of the current chunk
 };
 
-// Collides nodes [0, len) whose populations are s[k][ii]; writes the results to o[k][ii].
+// Collides nodes [0, len) whose populations are s[k][ii]; writes the results to o[k][ii]. The
+// outputs may be the inputs' own places (the in-place AA sweep): a node reads all nine values before
+// it writes, and no address is read by one node and written by another.
 template <class Collision, bool Forced>
 __attribute__((always_inline)) inline void collide_nodes(const Collision& c, const double* const* s,
                                                          double* const* o, int len, double gx, double gy) {
-  const double *__restrict s0 = s[0], *__restrict s1 = s[1], *__restrict s2 = s[2], *__restrict s3 = s[3],
-               *__restrict s4 = s[4], *__restrict s5 = s[5], *__restrict s6 = s[6], *__restrict s7 = s[7],
-               *__restrict s8 = s[8];
-  double *__restrict o0 = o[0], *__restrict o1 = o[1], *__restrict o2 = o[2], *__restrict o3 = o[3],
-         *__restrict o4 = o[4], *__restrict o5 = o[5], *__restrict o6 = o[6], *__restrict o7 = o[7],
-         *__restrict o8 = o[8];
-  // Nodes are independent: reads and writes of one node never meet another's. (Not `omp simd`:
-  // its per-lane copy of fl[] keeps gcc from vectorising once the collision's loops are unrolled.)
+  const double *s0 = s[0], *s1 = s[1], *s2 = s[2], *s3 = s[3], *s4 = s[4], *s5 = s[5], *s6 = s[6], *s7 = s[7],
+               *s8 = s[8];
+  double *o0 = o[0], *o1 = o[1], *o2 = o[2], *o3 = o[3], *o4 = o[4], *o5 = o[5], *o6 = o[6], *o7 = o[7],
+         *o8 = o[8];
+  // Nodes are independent: reads and writes of one node never meet another's (ivdep says so to the
+  // vectoriser). (Not `omp simd`: its per-lane copy of fl[] keeps gcc from vectorising once the
+  // collision's loops are unrolled.)
 #pragma GCC ivdep
   for (int ii = 0; ii < len; ++ii) {
     double fl[Q] = {s0[ii], s1[ii], s2[ii], s3[ii], s4[ii], s5[ii], s6[ii], s7[ii], s8[ii]};
@@ -229,6 +230,11 @@ class CollideStreamSweep final : public CollideStream {
     return 2 * Q * lat.padded_size() * sizeof(double) > streaming_threshold_bytes();
   }
 
+  void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const override {
+    const bool forced = !(gx == 0.0 && gy == 0.0);
+    forced ? sweep_in_place<true>(lat, f, odd, gx, gy) : sweep_in_place<false>(lat, f, odd, 0.0, 0.0);
+  }
+
   void run(const Lattice& lat, const double* f, double* fn, double gx, double gy) const override {
     const bool nt = streaming(lat);
     const bool forced = !(gx == 0.0 && gy == 0.0);
@@ -274,6 +280,37 @@ class CollideStreamSweep final : public CollideStream {
         row(c_, src, dst, nx, gx, gy, buf);
       }
       if constexpr (Streaming) store_fence();
+    }
+  }
+
+  // The AA pattern (Bailey et al. 2009) on one array. Even step: node x collides its own slots and
+  // writes f*_k to slot opp(k) of x. Odd step: node x reads the population entering along e_k from
+  // slot opp(k) of x - e_k (where the even step left it), collides, and writes f*_k to slot k of
+  // x + e_k (paper eq. 5): the natural post-stream layout again. Ordinary stores: every line written
+  // was just read, so nothing is read for ownership (144 B per node).
+  template <bool Forced>
+  void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const {
+    const RowFn<Collision, Forced, false> row = row_fn<Forced, false>();
+    const std::size_t n = lat.padded_size();
+    const int ny = lat.ny(), nx = lat.nx();
+    std::ptrdiff_t sh[Q];
+    for (int k = 0; k < Q; ++k) sh[k] = lat.shift(k);
+    const bool threaded = lat.cells() >= kMinCellsForThreads;
+#pragma omp parallel if (threaded)
+    {
+      RowBuffer buf;  // unused by the ordinary-store row loop
+#pragma omp for schedule(static)
+      for (int j = 0; j < ny; ++j) {
+        const std::size_t r = lat.index(0, j);
+        const double* src[Q];
+        double* dst[Q];
+        for (int k = 0; k < Q; ++k) {
+          const int o = D2Q9::opp[k];
+          src[k] = odd ? f + o * n + r - sh[k] : f + k * n + r;
+          dst[k] = odd ? f + k * n + r + sh[k] : f + o * n + r;
+        }
+        row(c_, src, dst, nx, gx, gy, buf);
+      }
     }
   }
 
@@ -329,6 +366,29 @@ SweepTraffic sweep_traffic(const Lattice& lat, bool streaming) {
   t.streamed_bytes = 64.0 * streamed;
   t.ordinary_bytes = 64.0 * ordinary;
   t.write_allocate_bytes = 64.0 * ordinary;  // each ordinary line is read for ownership first
+  return t;
+}
+
+SweepTraffic sweep_traffic_in_place(const Lattice& lat) {
+  // Per row and direction the AA sweep reads one run of nx values and writes one run of nx values
+  // over the same lines (even step) or over lines of the neighbouring rows (odd step) that the
+  // sweep also reads: a line is fetched once and written back once, never read for ownership.
+  // Counted for the even step (the odd step's runs are shifted by one row or column: the same
+  // count up to the few lines at row ends).
+  const std::size_t n = lat.padded_size();
+  double lines = 0;
+  for (int k = 0; k < Q; ++k) {
+    std::ptrdiff_t last = -1;
+    for (int j = 0; j < lat.ny(); ++j) {
+      const std::ptrdiff_t first = std::ptrdiff_t(k * n + lat.index(0, j)), end = first + lat.nx();
+      const std::ptrdiff_t u = first / kLine, v = (end - 1) / kLine;
+      lines += double(v - u + 1) - (u == last ? 1.0 : 0.0);
+      last = v;
+    }
+  }
+  SweepTraffic t;
+  t.read_bytes = 64.0 * lines;
+  t.ordinary_bytes = 64.0 * lines;  // written back, no write-allocate
   return t;
 }
 

@@ -36,6 +36,13 @@ class CollideStream {
   // that no population enters are not written. `f` and `fn` must not overlap.
   // (gx, gy): uniform body force per unit mass, lattice units (Guo forcing, F = rho g).
   virtual void run(const Lattice& lat, const double* f, double* fn, double gx, double gy) const = 0;
+  // The in-place AA pattern (Bailey, Myre, Walsh, Lilja & Saar 2009) on one population array `f`:
+  // odd = false collides every node in place, leaving f*_k(x) in slot opp(k) of x (the "swapped"
+  // layout); odd = true reads the population entering x along e_k from slot opp(k) of x - e_k,
+  // collides and writes f*_k to slot k of x + e_k (halo cells included), which is the layout run()
+  // leaves. The halo must hold, before an odd sweep, the swapped values its edge nodes read
+  // (Boundary::fill_ghosts). Same arithmetic as run(): the same bits after every odd sweep.
+  virtual void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const = 0;
   virtual std::string name() const = 0;
   // Whether run() on this lattice uses streaming stores.
   virtual bool streaming(const Lattice& lat) const = 0;
@@ -58,6 +65,9 @@ struct SweepTraffic {
   double total() const { return read_bytes + streamed_bytes + ordinary_bytes + write_allocate_bytes; }
 };
 SweepTraffic sweep_traffic(const Lattice& lat, bool streaming);
+// The same for the in-place AA sweep: each line read once and written back once (ordinary stores,
+// no write-allocate: the lines are in cache when written).
+SweepTraffic sweep_traffic_in_place(const Lattice& lat);
 
 // Size of the two population copies (2 x 9 x padded nodes x 8 B) above which StoreMode::automatic
 // streams: eight times the last-level cache the system reports (sysconf; 32 MiB when none).

@@ -11,11 +11,16 @@
 namespace lbde::lb {
 
 Fluid::Fluid(int nx, int ny, std::unique_ptr<CollideStream> sweep,
-             std::vector<std::unique_ptr<Boundary>> boundaries, double gx, double gy)
+             std::vector<std::unique_ptr<Boundary>> boundaries, double gx, double gy, Storage storage)
     : lat_(nx, ny), pop_(lat_), sweep_(std::move(sweep)), boundaries_(std::move(boundaries)),
-      gx_(gx), gy_(gy) {
+      gx_(gx), gy_(gy), storage_(storage) {
   std::stable_sort(boundaries_.begin(), boundaries_.end(),
                    [](const auto& a, const auto& b) { return a->stage() < b->stage(); });
+  const bool ready = std::all_of(boundaries_.begin(), boundaries_.end(),
+                                 [](const auto& b) { return b->in_place_ready(); });
+  if (storage_ == Storage::in_place && !ready)
+    throw std::invalid_argument("in-place (AA) storage: a boundary has no in-place form");
+  in_place_ = storage_ != Storage::two_lattice && ready;
 }
 
 void Fluid::init_equilibrium(double rho, double ux, double uy) {
@@ -38,10 +43,17 @@ void Fluid::init_equilibrium(const std::function<void(int, int, double&, double&
       for (int k = 0; k < D2Q9::Q; ++k) pop_.cur(k)[p] = pop_.next(k)[p] = equilibrium(k, rho, vx, vy);
     }
   steps_ = 0;
+  swapped_ = false;
 }
 
 Boundary& Fluid::add_boundary(std::unique_ptr<Boundary> b) {
   Boundary& ref = *b;
+  if (in_place_ && !b->in_place_ready()) {
+    if (storage_ == Storage::in_place)
+      throw std::invalid_argument("in-place (AA) storage: boundary '" + b->describe() + "' has no in-place form");
+    unswap();
+    in_place_ = false;
+  }
   boundaries_.push_back(std::move(b));
   std::stable_sort(boundaries_.begin(), boundaries_.end(),
                    [](const auto& a, const auto& c) { return a->stage() < c->stage(); });
@@ -51,18 +63,43 @@ Boundary& Fluid::add_boundary(std::unique_ptr<Boundary> b) {
 void Fluid::set_equilibrium(int i, int j, double rho, double ux, double uy) {
   const std::size_t p = lat_.index(i, j);
   const double vx = ux - 0.5 * gx_, vy = uy - 0.5 * gy_;  // populations carry rho u - F/2
-  for (int k = 0; k < D2Q9::Q; ++k) pop_.cur(k)[p] = equilibrium(k, rho, vx, vy);
+  for (int k = 0; k < D2Q9::Q; ++k) pop_.cur_base()[slot(k, p)] = equilibrium(k, rho, vx, vy);
 }
 
 void Fluid::step() {
-  sweep_->run(lat_, pop_.cur_base(), pop_.next_base(), gx_, gy_);
-  for (const auto& b : boundaries_) b->apply(lat_, pop_.next_base(), gx_, gy_);
-  pop_.swap();
+  if (!in_place_) {
+    sweep_->run(lat_, pop_.cur_base(), pop_.next_base(), gx_, gy_);
+    for (const auto& b : boundaries_) b->apply(lat_, pop_.next_base(), gx_, gy_);
+    pop_.swap();
+  } else if (!swapped_) {
+    // AA even step: collide in place; then the halo ghosts, so that the odd sweep (and any reader
+    // of the post-stream state meanwhile) finds every population entering an edge node.
+    sweep_->run_in_place(lat_, pop_.cur_base(), false, gx_, gy_);
+    for (const auto& b : boundaries_) b->fill_ghosts(lat_, pop_.cur_base(), gx_, gy_);
+    swapped_ = true;
+  } else {
+    sweep_->run_in_place(lat_, pop_.cur_base(), true, gx_, gy_);
+    for (const auto& b : boundaries_) b->apply(lat_, pop_.cur_base(), gx_, gy_);
+    swapped_ = false;
+  }
   ++steps_;
 }
 
+void Fluid::unswap() {
+  if (!swapped_) return;
+  // Gather the natural layout of every node into the second array (a push sweep reads no halo).
+  for (int k = 0; k < D2Q9::Q; ++k)
+    for (int j = 0; j < lat_.ny(); ++j)
+      for (int i = 0; i < lat_.nx(); ++i) {
+        const std::size_t p = lat_.index(i, j);
+        pop_.next(k)[p] = pop_.cur_base()[slot(k, p)];
+      }
+  pop_.swap();
+  swapped_ = false;
+}
+
 namespace {
-constexpr std::uint64_t kFluidStateTag = 0x4c42444546535431ull;  // "LBDEFST1"
+constexpr std::uint64_t kFluidStateTag = 0x4c42444546535432ull;  // "LBDEFST2"
 template <class T>
 void put(std::ostream& o, const T& v) { o.write(reinterpret_cast<const char*>(&v), sizeof v); }
 template <class T>
@@ -79,6 +116,7 @@ void Fluid::save_state(std::ostream& out) const {
   put(out, std::int64_t(lat_.nx()));
   put(out, std::int64_t(lat_.ny()));
   put(out, std::int64_t(steps_));
+  put(out, std::int64_t(in_place_ ? (swapped_ ? 2 : 1) : 0));  // storage and AA layout
   out.write(reinterpret_cast<const char*>(pop_.cur_base()), std::streamsize(count * sizeof(double)));
   out.write(reinterpret_cast<const char*>(pop_.next_base()), std::streamsize(count * sizeof(double)));
 }
@@ -90,16 +128,22 @@ void Fluid::load_state(std::istream& in) {
     throw std::runtime_error("fluid state: lattice " + std::to_string(nx) + " x " + std::to_string(ny) +
                              " does not match the scene's " + std::to_string(lat_.nx()) + " x " + std::to_string(lat_.ny()));
   const auto steps = get<std::int64_t>(in);
+  const auto layout = get<std::int64_t>(in);
+  if (layout < 0 || layout > 2) throw std::runtime_error("fluid state: unknown storage layout");
+  if ((layout != 0) != in_place_)
+    throw std::runtime_error(std::string("fluid state: saved with ") + (layout ? "in-place" : "two-lattice") +
+                             " storage, this fluid uses " + (in_place_ ? "in-place" : "two-lattice") + " storage");
   const std::uint64_t count = std::uint64_t(D2Q9::Q) * lat_.padded_size();
   for (double* buf : {pop_.cur_base(), pop_.next_base()})
     if (!in.read(reinterpret_cast<char*>(buf), std::streamsize(count * sizeof(double))))
       throw std::runtime_error("fluid state: truncated stream");
   steps_ = steps;
+  swapped_ = layout == 2;
 }
 
 void Fluid::populations(int i, int j, double f[D2Q9::Q]) const {
   const std::size_t p = lat_.index(i, j);
-  for (int k = 0; k < D2Q9::Q; ++k) f[k] = pop_.cur(k)[p];
+  for (int k = 0; k < D2Q9::Q; ++k) f[k] = pop_.cur_base()[slot(k, p)];
 }
 
 Moments Fluid::node(int i, int j) const {
@@ -116,7 +160,7 @@ long long Fluid::first_unbounded(double u_limit, const std::int32_t* skip) const
   for (int j = 0; j < ny; ++j) {
     const std::size_t p0 = lat_.index(0, j);
     const double* f[D2Q9::Q];
-    for (int k = 0; k < D2Q9::Q; ++k) f[k] = pop_.cur(k) + p0;
+    for (int k = 0; k < D2Q9::Q; ++k) f[k] = pop_.cur_base() + slot(k, p0);  // a row in either layout
     const std::int32_t* sk = skip ? skip + std::size_t(nx) * j : nullptr;
     int bad = 0;
     for (int i = 0; i < nx; ++i) {

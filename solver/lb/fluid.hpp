@@ -5,6 +5,7 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "lb/boundary.hpp"
@@ -19,10 +20,19 @@ struct MacroFields {
   std::vector<double> rho, ux, uy;  // node (i, j) at i + nx * j
 };
 
+// How the populations are stored and streamed. in_place: one array and the AA pattern
+// (CollideStream::run_in_place), 144 B moved per node and step with ordinary stores; possible when
+// every boundary operator has an in-place form (Boundary::in_place_ready: periodic, walls, Zou-He;
+// not the disk links of the coupling). two_lattice: the push sweep between two arrays.
+// automatic: in_place when possible. Both give the same bits after every step.
+enum class Storage { automatic, two_lattice, in_place };
+
 class Fluid {
  public:
+  // Throws std::invalid_argument for Storage::in_place with a boundary that has no in-place form.
   Fluid(int nx, int ny, std::unique_ptr<CollideStream> sweep,
-        std::vector<std::unique_ptr<Boundary>> boundaries, double gx = 0.0, double gy = 0.0);
+        std::vector<std::unique_ptr<Boundary>> boundaries, double gx = 0.0, double gy = 0.0,
+        Storage storage = Storage::automatic);
 
   // f_i = f_i^eq(rho, u) everywhere (paper eq. 3).
   void init_equilibrium(double rho, double ux, double uy);
@@ -30,7 +40,8 @@ class Fluid {
   void init_equilibrium(const std::function<void(int, int, double&, double&, double&)>& set);
   // One LB step: collide and stream (eqs. 2, 5), then the boundaries in stage order.
   void step();
-  // Adds a boundary operator (kept in stage order); returns it for its owner's use.
+  // Adds a boundary operator (kept in stage order); returns it for its owner's use. One without an
+  // in-place form turns an automatic in-place fluid into a two-lattice one (state kept).
   Boundary& add_boundary(std::unique_ptr<Boundary> b);
   // Sets node (i, j) to f^eq(rho, u) with the Guo shift (used to refill uncovered nodes).
   void set_equilibrium(int i, int j, double rho, double ux, double uy);
@@ -41,9 +52,13 @@ class Fluid {
   double gy() const { return gy_; }
   const CollideStream& sweep() const { return *sweep_; }
   const std::vector<std::unique_ptr<Boundary>>& boundaries() const { return boundaries_; }
+  // Whether the fluid streams in place (AA pattern), and a name for reports.
+  bool in_place() const { return in_place_; }
+  std::string storage_name() const { return in_place_ ? "in-place (AA pattern)" : "two lattices (push)"; }
 
   // Moments of node (i, j), with the Guo half-force shift.
   Moments node(int i, int j) const;
+  // The post-stream populations of node (i, j) (in either layout of the AA pattern).
   void populations(int i, int j, double f[D2Q9::Q]) const;
   void fields(MacroFields& out) const;
   // The divergence scan: index i + nx j of the first node whose density is not > 0 or whose speed
@@ -51,7 +66,8 @@ class Fluid {
   // skip[i + nx j] >= 0 (e.g. a solid map's owners; nullptr: none) are not looked at. -1 if none.
   // One branch-free pass over the populations per row, cheap against a step.
   long long first_unbounded(double u_limit, const std::int32_t* skip) const;
-  // Exact state for checkpoint/restart: both population buffers and the step count (binary).
+  // Exact state for checkpoint/restart: the storage, both population buffers and the step count
+  // (binary).
   void save_state(std::ostream& out) const;
   // Reads what save_state wrote into a fluid built from the same scene; throws std::runtime_error
   // on a mismatch or a truncated stream.
@@ -64,8 +80,18 @@ class Fluid {
   Populations pop_;
   std::unique_ptr<CollideStream> sweep_;
   std::vector<std::unique_ptr<Boundary>> boundaries_;
+  // Index of the post-stream population k of padded node p in the current array.
+  std::size_t slot(int k, std::size_t p) const {
+    return swapped_ ? D2Q9::opp[k] * lat_.padded_size() + p - lat_.shift(k) : k * lat_.padded_size() + p;
+  }
+  // Brings a swapped in-place state back to the natural layout (when leaving the AA pattern).
+  void unswap();
+
   double gx_, gy_;
   long steps_ = 0;
+  Storage storage_;
+  bool in_place_ = false;
+  bool swapped_ = false;  // in place, after an even sweep: f*_k(x) in slot opp(k) of x, halo ghosts filled
 };
 
 }  // namespace lbde::lb

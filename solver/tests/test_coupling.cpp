@@ -217,9 +217,10 @@ TEST(Coupling, UncoveredNodesStartAtEquilibriumWithTheDiskSurfaceVelocity) {
 // Same input, same thread count: bitwise the same forces and fluid (free disks, moving, covering and
 // uncovering nodes, both schemes).
 TEST(Coupling, CoupledRunsAreBitwiseReproducible) {
-  auto run = [](coupling::BounceBack bb, std::vector<double>& out) {
+  auto run = [](coupling::BounceBack bb, lb::Storage storage, std::vector<double>& out) {
     const units::UnitConverter uc(1e-3, 1e-6, 0.8, 1000.0);
-    lb::Fluid fluid(60, 40, lb::make_bgk_sweep(0.8), test::boundaries(std::make_unique<lb::PeriodicBoundary>(true, true)));
+    lb::Fluid fluid(60, 40, lb::make_bgk_sweep(0.8), test::boundaries(std::make_unique<lb::PeriodicBoundary>(true, true)),
+                    0.0, 0.0, storage);
     fluid.init_equilibrium(1.0, 0.04, 0.01);
     dem::Engine engine(material());
     dem::DiskSpec a;
@@ -233,7 +234,8 @@ TEST(Coupling, CoupledRunsAreBitwiseReproducible) {
     opt.force_dt = true;  // the disks never touch: no contact bounds the DE step
     coupling::Coupler c(fluid, engine, uc, opt);
     c.map();
-    for (int s = 0; s < 300; ++s) {
+    EXPECT_EQ(fluid.in_place(), storage == lb::Storage::in_place);  // the disk links have an in-place form
+    for (int s = 0; s < 301; ++s) {  // odd: the in-place fluid ends in its swapped layout
       c.step();
       out.push_back(c.step_fx()[0]);
       out.push_back(c.step_fy()[1]);
@@ -245,11 +247,14 @@ TEST(Coupling, CoupledRunsAreBitwiseReproducible) {
     EXPECT_GT(c.mass_ledger().nodes_uncovered, 0);
   };
   for (auto bb : {coupling::BounceBack::simple, coupling::BounceBack::bouzidi}) {
-    std::vector<double> a, b;
-    run(bb, a);
-    run(bb, b);
+    std::vector<double> a, b, c;
+    run(bb, lb::Storage::in_place, a);
+    run(bb, lb::Storage::in_place, b);
+    run(bb, lb::Storage::two_lattice, c);  // the in-place (AA) and two-lattice schemes: the same bits
     ASSERT_EQ(a.size(), b.size());
+    ASSERT_EQ(a.size(), c.size());
     EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin()));  // exact, not approximate
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), c.begin()));
   }
 }
 

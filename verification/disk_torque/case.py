@@ -15,21 +15,31 @@ Physics
 Reference
     Torque per unit depth on a cylinder rotating in an unbounded fluid, T = 4 pi mu Omega R^2
     (e.g. Batchelor, An Introduction to Fluid Dynamics (1967), sec. 4.5), as a rough reference only
-    (the periodic images raise it by ~5 %); the convergence is judged on the solver's own sequence:
-    pair-wise observed orders p = log2(|T_N/2 - T_N| / |T_N - T_2N|) and the Richardson extrapolant
-    T_inf = T_f + (T_f - T_m) / (2^p - 1) of the three finest resolutions.
+    (the periodic images raise it by ~5 %). The convergence is judged on the solver's own sequences:
+    - Bouzidi interpolated bounce-back, R/h = 5, 10, 20 (gate) and 40 (full): pair-wise observed
+      orders p = log2(|T_N/2 - T_N| / |T_N - T_2N|) and the Richardson extrapolant
+      T_inf = T_f + (T_f - T_m) / (2^p - 1) of the three finest resolutions.
+    - Simple (halfway) bounce-back: its staircase changes shape from one resolution to the next, so
+      the error is an O(h) term whose coefficient jumps with the sub-grid geometry (Ladd 1994,
+      "hydrodynamic radius"); its torque sequence is not monotone in the error and a pair-wise order
+      of three resolutions means nothing (on R/h = 10, 20, 40 it comes out as -2.1). Its error is
+      measured against the Bouzidi extrapolant (an independent reference of the same problem) on
+      octaves of geometrically similar resolutions, R/h = N0 2^k x {6, 7, 8, 9, 10, 11} / 6 with
+      N0 = 6 (octave k = 0, 1 in the gate, 0, 1, 2 in full mode), and the size of the staircase
+      error in an octave is its RMS over those six resolutions. The observed order between octaves
+      is p = log2(RMS_k / RMS_k+1).
 
 Measured
-    Steady torque (run.steady_tol) and net force from hydro_forces.csv for R/h = 5, 10, 20 (gate)
-    and 40 (full), both disk boundaries (coupling.bounce_back); lambda = 1 (diffusive scaling: the
-    lattice surface speed halves with h).
+    Steady torque (run.steady_tol) and net force from hydro_forces.csv for every run; lambda = 1
+    (diffusive scaling: the lattice surface speed halves with h).
 
 Thresholds
     |F| / (|T| / R) <= FORCE_LIMIT = 1e-10 for every run (symmetry);
-    observed order of the finest three resolutions >= ORDER_MIN = 1 for each scheme (converging at
-    least at first order, the formal order of bounce-back on a curved wall).
-    The relative deviation of each resolution from its scheme's extrapolant, the extrapolants of the
-    two schemes and their ratio to 4 pi mu Omega R^2 are reported.
+    observed order >= ORDER_MIN = 1 (at least first order, the formal order of bounce-back on a
+    curved wall): for Bouzidi the pair-wise order of its three finest resolutions, for simple
+    bounce-back the order between its two finest octaves.
+    Each resolution's deviation from the Bouzidi extrapolant, the octave maxima (envelope) and the
+    extrapolant's ratio to 4 pi mu Omega R^2 are reported.
 """
 import math
 import sys
@@ -45,20 +55,46 @@ from harness import thresholds as th  # noqa: E402
 CASE = "disk_torque"
 TITLE = "Rotating disk in a periodic box: torque convergence and symmetric zero force"
 SCENE = HERE / "disk_torque.toml"
-RESOLUTIONS = {"gate": [5, 10, 20], "full": [5, 10, 20, 40]}  # R / h
+RESOLUTIONS = {"gate": [5, 10, 20], "full": [5, 10, 20, 40]}  # R / h, Bouzidi (doubling)
+OCTAVE_BASE = 6                                                  # simple bounce-back: N0
+OCTAVE_STEPS = [6, 7, 8, 9, 10, 11]                              # R / h = N0 2^k x step / 6
+OCTAVES = {"gate": 2, "full": 3}
 FORCE_LIMIT = 1e-10
 ORDER_MIN = 1.0
-SCHEMES = [("bouzidi", "Bouzidi interpolated bounce-back"), ("simple", "simple bounce-back (Ladd)")]
+LABELS = {"bouzidi": "Bouzidi interpolated bounce-back", "simple": "simple bounce-back (Ladd)"}
+
+
+def octave_resolutions(k: int) -> list:
+    return [OCTAVE_BASE * 2**k * m // 6 for m in OCTAVE_STEPS]
+
 
 REFERENCE = {
     "description": "Steady hydrodynamic torque on a disk rotating at imposed Omega at the quarter-turn "
-                   "symmetry centre of a periodic box, against resolution R/h (observed order, Richardson "
-                   "extrapolation), the unbounded-fluid torque 4 pi mu Omega R^2 as a rough reference, and "
-                   "the net force, which must vanish by symmetry.",
+                   "symmetry centre of a periodic box, against resolution R/h: the Bouzidi sequence's observed "
+                   "order and Richardson extrapolant; simple bounce-back's deviation from that extrapolant and "
+                   "its order over octaves of resolutions; the unbounded-fluid torque 4 pi mu Omega R^2 as a "
+                   "rough reference; the net force, which must vanish by symmetry.",
     "source": "Batchelor, An Introduction to Fluid Dynamics (1967), sec. 4.5 (rotating cylinder, "
               "T = 4 pi mu Omega R^2 per unit length); Richardson extrapolation, Roache, Verification and "
-              "Validation in Computational Science and Engineering (1998)",
+              "Validation in Computational Science and Engineering (1998); Ladd, J. Fluid Mech. 271 (1994) 285 "
+              "(hydrodynamic radius of bounce-back disks)",
 }
+
+
+def run_sequence(args, scheme: str, ns: list):
+    """Steady torque |T| and net force |F| for each R/h; the runs."""
+    runs, torque, force = [], [], []
+    for n in ns:
+        every = 20 * n * n  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
+        run = runner.run_scene(args.lbde, SCENE, args.work / scheme / f"N{n}",
+                               {"domain.nx": 8 * n, "coupling.bounce_back": scheme, "run.check_every": every,
+                                "output.monitor_every": every}, threads=args.threads or 1, load_fields=False,
+                               timeout_s=None)
+        a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
+        runs.append(run)
+        torque.append(abs(float(a[-1, 5])))
+        force.append(float(np.hypot(a[-1, 3], a[-1, 4])))
+    return runs, np.asarray(torque), np.asarray(force)
 
 
 def body(args):
@@ -68,56 +104,82 @@ def body(args):
     nu, rho = sc["fluid"]["nu"], sc["fluid"]["rho0"]
     thick = sc["coupling"]["thickness"]
     t_ref = 4.0 * math.pi * rho * nu * omega * R**2 * thick  # unbounded cylinder, Batchelor (1967) 4.5
-    ns = RESOLUTIONS[args.mode]
-    results = {}
-    for scheme, label in SCHEMES:
-        runs, torque, force = [], [], []
-        for n in ns:
-            every = 20 * n * n  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
-            run = runner.run_scene(args.lbde, SCENE, args.work / scheme / f"N{n}",
-                                   {"domain.nx": 8 * n, "coupling.bounce_back": scheme, "run.check_every": every,
-                                    "output.monitor_every": every}, threads=args.threads or 1, load_fields=False,
-                                   timeout_s=None)
-            a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
-            runs.append(run)
-            torque.append(float(a[-1, 5]))
-            force.append(float(np.hypot(a[-1, 3], a[-1, 4])))
-        results[scheme] = (label, runs, torque, force)
+    ns_b = RESOLUTIONS[args.mode]
+    octaves = [octave_resolutions(k) for k in range(OCTAVES[args.mode])]
+    ns_s = [n for octave in octaves for n in octave]
+    seq = {"bouzidi": (ns_b, *run_sequence(args, "bouzidi", ns_b)),
+           "simple": (ns_s, *run_sequence(args, "simple", ns_s))}
 
-    variants, thr, conv, work = [], [], [], []
-    extrapolated, max_force = {}, 0.0
-    for scheme, (label, runs, torque, force) in results.items():
-        t = np.abs(np.asarray(torque))
-        f3 = t[-3:]
-        p_obs = math.log2(abs(f3[0] - f3[1]) / abs(f3[1] - f3[2]))   # finest three, ratio 2
-        t_inf = f3[2] + (f3[2] - f3[1]) / (2.0**p_obs - 1.0)         # Richardson extrapolant
-        extrapolated[scheme] = t_inf
+    # Bouzidi: pair-wise orders and the Richardson extrapolant of the three finest resolutions.
+    _, runs_b, t_b, _ = seq["bouzidi"]
+    f3 = t_b[-3:]
+    p_b = math.log2(abs(f3[0] - f3[1]) / abs(f3[1] - f3[2]))   # finest three, ratio 2
+    t_inf = f3[2] + (f3[2] - f3[1]) / (2.0**p_b - 1.0)        # Richardson extrapolant
+    pair_b = [None, None] + [math.log2(abs(t_b[k - 1] - t_b[k - 2]) / abs(t_b[k] - t_b[k - 1]))
+                             for k in range(2, len(t_b))]
+    # Simple bounce-back: deviation from the Bouzidi extrapolant, RMS per octave, order between octaves.
+    _, runs_s, t_s, _ = seq["simple"]
+    err_s = np.abs(t_s / t_inf - 1.0)
+    per_octave = np.split(err_s, len(octaves))
+    rms = [float(np.sqrt(np.mean(e**2))) for e in per_octave]
+    env = [float(np.max(e)) for e in per_octave]
+    oct_orders = [math.log2(rms[k] / rms[k + 1]) for k in range(len(rms) - 1)]
+    p_s = oct_orders[-1]
+
+    variants, thr, max_force = [], [], 0.0
+    for scheme, (ns, runs, t, force) in seq.items():
         errors = [abs(v - t_inf) / t_inf for v in t]
-        diffs = [None] + [abs(t[k] - t[k - 1]) / t_inf for k in range(1, len(t))]
-        pair = [None, None] + [math.log2(abs(t[k - 1] - t[k - 2]) / abs(t[k] - t[k - 1])) for k in range(2, len(t))]
         rel_force = [fo / (tv / R) for fo, tv in zip(force, t)]
         max_force = max(max_force, max(rel_force))
-        extras = [{"torque_Nm": float(tv), "T / T_unbounded": float(tv / t_ref), "change_from_previous": d,
-                   "order_of_changes": po, "|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"])}
-                  for tv, d, po, rf, r in zip(t, diffs, pair, rel_force, runs)]
+        extras = []
+        for i, (tv, rf, r) in enumerate(zip(t, rel_force, runs)):
+            x = {"torque_Nm": float(tv), "T / T_unbounded": float(tv / t_ref)}
+            if scheme == "bouzidi":
+                x["order_of_changes"] = pair_b[i]
+            else:
+                x["octave"] = i // len(OCTAVE_STEPS)
+            x.update({"|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"])})
+            extras.append(x)
         rows = report.make_rows(ns, errors, runs, extras, with_orders=False)
-        variants.append({"name": f"{label} (error: against its Richardson extrapolant)", "rows": rows})
-        thr.append(th.at_least(f"{label}: observed order of the torque, R/h = {ns[-3]}..{ns[-1]}", p_obs, ORDER_MIN))
-        conv.append({"label": label, "N": ns[1:], "error": [d for d in diffs[1:]], "order": None})
-        work.append({"label": label, "wall": [r.summary["wall_time_s"] for r in runs], "error": errors})
+        variants.append({"name": f"{LABELS[scheme]} (error: against the Bouzidi extrapolant)", "rows": rows})
+    octave_runs = [runs_s[k * len(OCTAVE_STEPS):(k + 1) * len(OCTAVE_STEPS)] for k in range(len(octaves))]
+    octave_rows = [report.make_row(octaves[k][0], rms[k], oct_orders[k - 1] if k else None,
+                                   **{"R/h range": f"{octaves[k][0]}..{octaves[k][-1]}",
+                                      "max_error (envelope)": env[k],
+                                      "steps": sum(int(r.summary["steps"]) for r in octave_runs[k]),
+                                      "wall_time_s": sum(r.summary["wall_time_s"] for r in octave_runs[k]),
+                                      "mlups": None})
+                   for k in range(len(octaves))]
+    variants.append({"name": "simple bounce-back: RMS error per octave (error: RMS over the octave's six "
+                     "resolutions; N: the octave's first R/h)", "rows": octave_rows})
+    thr.append(th.at_least(f"{LABELS['bouzidi']}: observed order of the torque, R/h = {ns_b[-3]}..{ns_b[-1]}",
+                           p_b, ORDER_MIN))
+    thr.append(th.at_least(f"{LABELS['simple']}: observed order of the octave RMS error, R/h = "
+                           f"{octaves[-2][0]}..{octaves[-2][-1]} to {octaves[-1][0]}..{octaves[-1][-1]}",
+                           p_s, ORDER_MIN))
     thr.append(th.at_most("max over runs of |F| / (|T| / R) (zero by symmetry)", max_force, FORCE_LIMIT))
 
     pngs, figs = {}, []
-    fig = figures.convergence_figure(conv, xlabel="R / h (lattice nodes per radius) [-]",
-                                     ylabel="|T_N - T_N/2| / T_inf [-]", guide_order=2.0,
-                                     title="Torque change between successive resolutions")
+    fig, ax = figures._new("Torque error against resolution")
+    e_b = np.abs(t_b / t_inf - 1.0)
+    ax.loglog(ns_b[:-1], np.maximum(e_b[:-1], 1e-16), "o-", mfc="none", label=LABELS["bouzidi"])
+    ax.loglog(ns_s, err_s, "s", ms=4, mfc="none", color="C1", label=f"{LABELS['simple']}, each R/h")
+    mid = [math.sqrt(o[0] * o[-1]) for o in octaves]
+    ax.loglog(mid, rms, "D-", color="C1", label=f"{LABELS['simple']}, octave RMS (order {p_s:.2f})")
+    ax.loglog(mid, rms[0] * (np.asarray(mid) / mid[0]) ** -1.0, "k:", lw=1, label="slope -1 guide")
+    ax.set_xlabel("R / h (lattice nodes per radius) [-]")
+    ax.set_ylabel("|T_N / T_inf - 1| [-]")
+    ax.legend(fontsize=7)
     pngs["convergence.png"] = figures.png_bytes(fig)
-    figs.append({"file": "convergence.png", "caption": "Change of the torque from R/h/2 to R/h, relative to "
-                 "the extrapolated torque (log-log), with a slope -2 guide: the sequence converges."})
+    figs.append({"file": "convergence.png", "caption": "Deviation of the steady torque from the Bouzidi "
+                 "sequence's Richardson extrapolant T_inf (log-log). Bouzidi converges smoothly (its finest "
+                 "point is omitted: it is close to T_inf by construction); simple bounce-back scatters "
+                 "with the staircase, and its octave RMS falls at first order (slope -1 guide)."})
     fig, ax = figures._new("Torque against resolution")
-    for k, (scheme, (label, runs, torque, force)) in enumerate(results.items()):
-        ax.plot(ns, np.abs(torque) / t_ref, figures.MARKERS[k] + "-", mfc="none", label=label)
-        ax.axhline(extrapolated[scheme] / t_ref, ls=":", color=f"C{k}", label=f"Richardson limit, {label}")
+    for k, scheme in enumerate(seq):
+        ns, _, t, _ = seq[scheme]
+        ax.plot(ns, t / t_ref, figures.MARKERS[k] + "-", mfc="none", label=LABELS[scheme])
+    ax.axhline(t_inf / t_ref, ls=":", color="C0", label="Richardson limit of the Bouzidi sequence")
     ax.axhline(1.0, color="k", lw=1, label="unbounded fluid 4 pi mu Omega R^2")
     ax.set_xscale("log")
     ax.set_xlabel("R / h (lattice nodes per radius) [-]")
@@ -125,26 +187,28 @@ def body(args):
     ax.legend(fontsize=7)
     pngs["torque.png"] = figures.png_bytes(fig)
     figs.append({"file": "torque.png", "caption": "Steady torque over the unbounded-fluid value against R/h, "
-                 "with each scheme's Richardson extrapolant; the periodic box raises the torque by ~5 %."})
+                 "with the extrapolated limit; the periodic box raises the torque by ~5 %."})
+    work = [{"label": LABELS[s], "wall": [r.summary["wall_time_s"] for r in seq[s][1]],
+             "error": list(np.maximum(np.abs(seq[s][2] / t_inf - 1.0), 1e-16))} for s in seq]
     pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
         work, ylabel="|T - T_inf| / T_inf [-]", title="Work-precision of the torque"))
-    figs.append({"file": "work_precision.png", "caption": "Deviation from the extrapolated torque against the "
-                 "wall time to steady state (single thread). The finest point of each scheme is close to its "
-                 "own extrapolant by construction."})
+    figs.append({"file": "work_precision.png", "caption": "Deviation from the Bouzidi extrapolant against the "
+                 "wall time to steady state (single thread). The finest Bouzidi point is close to T_inf by "
+                 "construction."})
 
     params = {"R": f"{R:g} m", "L = 8 R (periodic box)": f"{sc['domain']['lx']:g} m", "Omega": f"{omega:g} rad/s",
               "nu": f"{nu:g} m^2/s", "rho": f"{rho:g} kg/m^3", "Re = Omega R^2 / nu": omega * R**2 / nu,
               "4 pi mu Omega R^2": f"{t_ref:.6e} N m (per {thick:g} m depth)",
-              "lambda": sc["collision"]["lambda"], "resolutions R/h": str(ns),
-              "steady_tol": sc["run"]["steady_tol"]}
-    for scheme, label in SCHEMES:
-        params[f"Richardson extrapolant, {scheme}"] = f"{extrapolated[scheme]:.6e} N m"
-    spread = abs(extrapolated["simple"] / extrapolated["bouzidi"] - 1.0)
-    params["extrapolants: |simple / Bouzidi - 1|"] = spread
+              "lambda": sc["collision"]["lambda"], "resolutions R/h, Bouzidi": str(ns_b),
+              "resolutions R/h, simple (octaves)": "; ".join(str(o) for o in octaves),
+              "steady_tol": sc["run"]["steady_tol"],
+              "Richardson extrapolant (Bouzidi)": f"{t_inf:.6e} N m",
+              "T_inf / (4 pi mu Omega R^2)": t_inf / t_ref}
     notes = [
-        f"The two schemes' extrapolated torques differ by {spread:.2e}: at these resolutions at least one "
-        "sequence is not yet in its asymptotic range (the simple scheme's staircase changes shape from one "
-        "resolution to the next), so the extrapolants carry an uncertainty of about that size.",
+        "Simple bounce-back's torque is not a monotone sequence: each R/h gives the disk another staircase "
+        f"and another effective radius; its error stays below {max(env):.2%} and its octave envelope "
+        "(max) is listed beside the RMS. The pair-wise order of three resolutions of such a sequence is "
+        "not an order of convergence (it can be negative while the error falls), hence the octaves.",
         "The force is zero to round-off: the solid map, the link set and the surface velocities are "
         "quarter-turn symmetric about the box centre; only the summation order breaks the symmetry.",
     ]

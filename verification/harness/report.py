@@ -102,7 +102,7 @@ def render_markdown(result: dict, notes: list) -> str:
              "## What is compared", "", ref["description"], "", f"Reference: {ref['source']}", ""]
     lines += [p + "\n" for p in notes]
     for heading, head, rows in _tables(result):
-        lines += [f"## {heading}", "", "| " + " | ".join(head) + " |",
+        lines += [f"## {heading}", "", "| " + " | ".join(_md_cell(h) for h in head) + " |",
                   "|" + "---|" * len(head)]
         lines += ["| " + " | ".join(_md_cell(c) for c in r) + " |" for r in rows]
         lines.append("")

@@ -5,9 +5,10 @@ What runs
     lbde_bench (solver/bench, Google Benchmark) measures in one process and one run:
     (1) the machine's memory bandwidth: a STREAM-style copy (McCalpin, "Copy") with ordinary and
         with non-temporal stores, arrays four times the last-level cache, 1 and 2 threads;
-    (2) the LB step on a doubly periodic 2048 x 2048 lattice, BGK and TRT in double precision,
-        ordinary / streaming / automatic stores, 1 and 2 threads, and BGK against the lattice size
-        (64^2 .. 4096^2: cache-resident to memory-bound);
+    (2) the LB step on a doubly periodic 2048 x 2048 lattice, BGK and TRT in double precision:
+        in place (AA pattern, one array), two lattices with ordinary / with streaming stores, and
+        "automatic" (what a solver run chooses: in place here), 1 and 2 threads; and BGK against the
+        lattice size (64^2 .. 4096^2: cache-resident to memory-bound);
     (3) scenes with structure: a channel (walls, Zou-He ends, 4096 x 1024), the disk-drag scene
         (Schaefer & Turek 1996 geometry, a fixed disk through the coupling, 200 nodes across the
         disk) and a HET-like coupled scene (600 x 200, several hundred free bonded disks), whole
@@ -23,7 +24,8 @@ Derived quantities (each with its source)
         of 8 B per node (Williams, Waterman & Patterson, CACM 52(4) 2009, roofline; Wellein et al.,
         Comput. Fluids 35 (2006) for the LB byte count).
     Bytes per update: the sweep's own traffic model (lb::sweep_traffic: lines read, lines written
-        whole with streaming stores, ordinary lines with their write-allocate read).
+        whole with streaming stores, ordinary lines with their write-allocate read;
+        lb::sweep_traffic_in_place: each line read once and written back once, 144 B).
     Effective bandwidth = MLUPS x bytes per update; its ratio to the measured copy bandwidth.
     Copy bandwidth counted as STREAM does: 16 B per element (write-allocate not counted).
     Disk-steps per second = disks x DE steps / wall time; cost per disk-step = its inverse.
@@ -219,7 +221,7 @@ def body(args):
     rows, periodic, periodic_share = [], {}, {}
     n_periodic = None
     for kernel in ("bgk", "trt"):
-        for store in ("ordinary", "streaming", "automatic"):
+        for store in ("in_place", "ordinary", "streaming", "automatic"):
             for t in threads:
                 b = find(data, "periodic", kernel=kernel, store=store, threads=t)
                 if not b:
@@ -235,6 +237,7 @@ def body(args):
                 lo, hi = loads(b)
                 rows.append({"N": t, "steps": int(best_rep(b)["iterations"]), "wall_time_s": best(b),
                              "mlups": mu, "kernel": kernel, "store": store,
+                             "in place": bool(counter(b, "in_place")),
                              "streams": bool(counter(b, "streaming")), "median MLUPS": mlups(b, median(b)),
                              "bytes/update": bpu, "effective GB/s": eff,
                              "eff. / NT copy": eff / nt_bw if nt_bw else float("nan"),
@@ -292,7 +295,8 @@ def body(args):
             row = {"N": int(counter(b, "cells")), "steps": int(best_rep(b)["iterations"]), "wall_time_s": best(b),
                    "mlups": mu, "scene": name, "threads": t,
                    "lattice": f"{int(counter(b, 'nx'))} x {int(counter(b, 'ny'))}",
-                   "streams": bool(counter(b, "streaming")), "free disks": int(counter(b, "free_disks")),
+                   "in place": bool(counter(b, "in_place")), "streams": bool(counter(b, "streaming")),
+                   "free disks": int(counter(b, "free_disks")),
                    "DE sub-steps": int(counter(b, "substeps")), "links": int(counter(b, "links")),
                    "/ periodic BGK": mu / ref if ref else float("nan"), "spread": spread(b), "CPU share": cpu_share(b),
                    "MLUPS / CPU share": mu / cpu_share(b)}
@@ -389,8 +393,10 @@ def body(args):
     fig, ax = plt.subplots(figsize=(7.2, 4.6))
     for (store, t), pts in sorted(sweep.items()):
         pts.sort()
-        ax.semilogx([p[2] / 2**20 for p in pts], [p[1] for p in pts], "o-" if store == "streaming" else "s--",
-                    mfc="none", label=f"BGK, {store} stores, {t} thread(s)")
+        style = {"streaming": "o-", "in_place": "D-"}.get(store, "s--")
+        what = "in place (AA)" if store == "in_place" else f"two lattices, {store} stores"
+        ax.semilogx([p[2] / 2**20 for p in pts], [p[1] for p in pts], style, mfc="none",
+                    label=f"BGK, {what}, {t} thread(s)")
     for t in threads:
         g = bw.get(("streaming", t))
         if g:
@@ -400,14 +406,15 @@ def body(args):
         if lvl >= 2:
             ax.axvline(size / 2**20, color="0.6", lw=0.8)
             ax.text(size / 2**20, ax.get_ylim()[1] * 0.97, f" L{lvl}", va="top", fontsize=8, color="0.4")
-    ax.set_xlabel("working set: both population copies [MiB]")
+    ax.set_xlabel("working set: the population array(s) the step touches [MiB]")
     ax.set_ylabel("MLUPS (best repetition)")
     ax.set_title("BGK step against the lattice size (cache-resident to memory-bound)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     pngs["mlups_vs_size.png"] = figures.png_bytes(fig)
     figs.append({"file": "mlups_vs_size.png", "caption": "MLUPS of the BGK step (doubly periodic, double) "
-                 "against the size of the two population copies, ordinary and streaming stores, 1 and 2 "
+                 "against the size of the population arrays it touches (one in place, two otherwise): in "
+                 "place (AA pattern), two lattices with ordinary and with streaming stores, 1 and 2 "
                  "threads; dotted: the roofline from the measured non-temporal copy bandwidth; vertical "
                  "lines: the L2 and L3 sizes the system reports."})
 
@@ -504,8 +511,9 @@ def body(args):
         "decides 'met'.",
         "Roofline MLUPS = (measured non-temporal copy bandwidth, same thread count) / 144 B (9 reads "
         "+ 9 writes of 8 B per node). Bytes per update come from the sweep's traffic model "
-        "(lb::sweep_traffic): about 144 B with streaming stores (plus the partial head and tail line "
-        "of each row), 216 B with ordinary stores (write-allocate). 'eff. / NT copy' = MLUPS x bytes "
+        "(lb::sweep_traffic): about 144 B in place (AA pattern: every line read once and written back "
+        "once, no write-allocate) and with streaming stores (plus the partial head and tail line "
+        "of each row), 216 B with ordinary stores between two lattices (write-allocate). 'eff. / NT copy' = MLUPS x bytes "
         "per update / copy bandwidth; above 1 means part of the traffic was served by the caches.",
         "Scene MLUPS count every lattice node (solid ones included). The step split runs each part "
         "from outside: Coupler::map(); the sweep and each boundary operator on a shadow copy of the "

@@ -20,7 +20,11 @@ nlohmann::json summary_json(const sim::Model& model, const std::string& status) 
   nlohmann::json j = {{"status", status}, {"scene_file", sc.file}, {"scene", sc.resolved},
                       {"threads", omp_get_max_threads()}, {"dt", model.dt()}};
   j["kind"] = model.coupler() ? "coupled" : model.fluid() ? "fluid" : "dem";
-  if (model.fluid()) j["lattice"] = lattice_json(sim::lattice_params(sc, *model.units()));
+  if (const auto* f = model.fluid()) {
+    j["lattice"] = lattice_json(sim::lattice_params(sc, *model.units()));
+    j["lattice"]["storage"] = f->storage_name();  // in place (AA) or two lattices: the same bits
+    j["lattice"]["kernel_isa"] = f->sweep().isa();
+  }
   if (model.engine()) j["dem"] = model.dem_info();
   return j;
 }

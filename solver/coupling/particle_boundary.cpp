@@ -100,6 +100,9 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
   // Links are grouped by disk, so each disk's sums run in a fixed order: deterministic.
   // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
   // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
+  // A node's links are consecutive (scan_disk): its density is summed once for all of them.
+  std::size_t rho_node = std::size_t(-1);
+  double rho = 0.0;
   for (const BoundaryLink& L : links_) {
     const int k = L.k, o = D2Q9::opp[k];
     // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
@@ -110,9 +113,13 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
     double ubx, uby;
     disks_.surface_velocity(std::size_t(L.disk), wx, wy, ubx, uby);
     const double eu = D2Q9::ex[k] * ubx + D2Q9::ey[k] * uby;
-    // Density of the FB node: the sum of its post-collision populations (now one step away).
-    double rho = 0.0;
-    for (int m = 0; m < D2Q9::Q; ++m) rho += fn[at.post(m, L.p)];
+    // Density of the FB node: the sum of its post-collision populations (the links write only
+    // populations entering the node, never its post-collision ones, so the sum holds for all).
+    if (L.p != rho_node) {
+      rho = 0.0;
+      for (int m = 0; m < D2Q9::Q; ++m) rho += fn[at.post(m, L.p)];
+      rho_node = L.p;
+    }
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
     const double alpha = 3.0 * D2Q9::w[k] * rho;

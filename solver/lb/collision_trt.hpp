@@ -16,27 +16,33 @@ struct TRTCollision {
 
   // f_i <- f_i - w+ (f_i^+ - feq_i^+) - w- (f_i^- - feq_i^-) + (1 - w+/2) S_i^+ + (1 - w-/2) S_i^-
   //   (Ginzburg et al. 2008, eq. 5; the source split as in Seta 2013 / Guo et al. 2002)
+  // The symmetric and antisymmetric parts of f^eq and S are written out per pair (i, opp i), so
+  // that neither f^eq nor S is formed for all nine directions first.
   template <bool Forced>
   void collide(double f[D2Q9::Q], double rho, double ux, double uy, double Fx, double Fy) const {
-    double feq[D2Q9::Q], src[D2Q9::Q];
-    equilibria(rho, ux, uy, feq);
-    if constexpr (Forced)
-      for (int i = 0; i < D2Q9::Q; ++i) src[i] = guo_source(i, ux, uy, Fx, Fy);
-    double out[D2Q9::Q];
+    const double uu = 1.5 * (ux * ux + uy * uy);
     const double kp = 1.0 - 0.5 * omega_plus, km = 1.0 - 0.5 * omega_minus;
-    out[0] = f[0] - omega_plus * (f[0] - feq[0]);
-    if constexpr (Forced) out[0] += kp * src[0];
+    const double uF = ux * Fx + uy * Fy;
+    double out[D2Q9::Q];
+    // Rest population: feq_0 = w_0 rho (1 - 3/2 u.u) (paper eq. 3), S_0 = -3 w_0 u.F (Guo et al. 2002).
+    out[0] = f[0] - omega_plus * (f[0] - D2Q9::w[0] * rho * (1.0 - uu));
+    if constexpr (Forced) out[0] += kp * (-3.0 * D2Q9::w[0] * uF);
     // Pairs (i, opp i) for i = 1, 2, 5, 6.
     constexpr int first[4] = {1, 2, 5, 6};
     for (int k : first) {
       const int o = D2Q9::opp[k];
-      const double fp = 0.5 * (f[k] + f[o]), fm = 0.5 * (f[k] - f[o]);          // f^+, f^-
-      const double ep = 0.5 * (feq[k] + feq[o]), em = 0.5 * (feq[k] - feq[o]);  // feq^+, feq^-
+      const double ex = D2Q9::ex[k], ey = D2Q9::ey[k], w = D2Q9::w[k];
+      const double eu = ex * ux + ey * uy;
+      const double fp = 0.5 * (f[k] + f[o]), fm = 0.5 * (f[k] - f[o]);  // f^+, f^-
+      const double ep = w * rho * (1.0 + 4.5 * eu * eu - uu);           // feq^+ = (feq_i + feq_opp i) / 2, eq. 3
+      const double em = w * rho * (3.0 * eu);                           // feq^- = (feq_i - feq_opp i) / 2
       const double dp = omega_plus * (fp - ep), dm = omega_minus * (fm - em);
       out[k] = f[k] - dp - dm;
       out[o] = f[o] - dp + dm;
       if constexpr (Forced) {
-        const double sp = 0.5 * (src[k] + src[o]), sm = 0.5 * (src[k] - src[o]);
+        // S^+ = w (9 (e.u)(e.F) - 3 u.F), S^- = 3 w e.F   (Guo et al. 2002, eq. 20, split)
+        const double eF = ex * Fx + ey * Fy;
+        const double sp = w * (9.0 * eu * eF - 3.0 * uF), sm = w * (3.0 * eF);
         out[k] += kp * sp + km * sm;
         out[o] += kp * sp - km * sm;
       }

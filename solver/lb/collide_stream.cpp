@@ -256,31 +256,39 @@ class CollideStreamSweep final : public CollideStream {
     return &row_build_isa<Collision, Forced, Streaming>;
   }
 
-  template <bool Forced, bool Streaming>
-  void sweep(const Lattice& lat, const double* f, double* fn, double gx, double gy) const {
+  // The row loop over all rows, threaded on large lattices; pointers(r, src, dst) gives row r's
+  // nine source and nine target runs (r = padded index of the row's first node).
+  template <bool Forced, bool Streaming, class Pointers>
+  void sweep_rows(const Lattice& lat, double gx, double gy, const Pointers& pointers) const {
     const RowFn<Collision, Forced, Streaming> row = row_fn<Forced, Streaming>();
-    const std::size_t n = lat.padded_size();
     const int nx = lat.nx(), ny = lat.ny();
-    std::ptrdiff_t sh[Q];
-    for (int k = 0; k < Q; ++k) sh[k] = lat.shift(k);
     // Threads only pay on lattices well beyond the cache-resident size.
     const bool threaded = lat.cells() >= kMinCellsForThreads;
 #pragma omp parallel if (threaded)
     {
-      RowBuffer buf;
+      RowBuffer buf;  // used by the streaming-store row loop only
 #pragma omp for schedule(static)
       for (int j = 0; j < ny; ++j) {
-        const std::size_t r = lat.index(0, j);
         const double* src[Q];
         double* dst[Q];
-        for (int k = 0; k < Q; ++k) {
-          src[k] = f + k * n + r;
-          dst[k] = fn + k * n + r + sh[k];  // push streaming target, paper eq. 5
-        }
+        pointers(lat.index(0, j), src, dst);
         row(c_, src, dst, nx, gx, gy, buf);
       }
       if constexpr (Streaming) store_fence();
     }
+  }
+
+  template <bool Forced, bool Streaming>
+  void sweep(const Lattice& lat, const double* f, double* fn, double gx, double gy) const {
+    const std::size_t n = lat.padded_size();
+    std::ptrdiff_t sh[Q];
+    for (int k = 0; k < Q; ++k) sh[k] = lat.shift(k);
+    sweep_rows<Forced, Streaming>(lat, gx, gy, [&](std::size_t r, const double** src, double** dst) {
+      for (int k = 0; k < Q; ++k) {
+        src[k] = f + k * n + r;
+        dst[k] = fn + k * n + r + sh[k];  // push streaming target, paper eq. 5
+      }
+    });
   }
 
   // The AA pattern (Bailey et al. 2009) on one array. Even step: node x collides its own slots and
@@ -290,28 +298,16 @@ class CollideStreamSweep final : public CollideStream {
   // was just read, so nothing is read for ownership (144 B per node).
   template <bool Forced>
   void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const {
-    const RowFn<Collision, Forced, false> row = row_fn<Forced, false>();
     const std::size_t n = lat.padded_size();
-    const int ny = lat.ny(), nx = lat.nx();
     std::ptrdiff_t sh[Q];
     for (int k = 0; k < Q; ++k) sh[k] = lat.shift(k);
-    const bool threaded = lat.cells() >= kMinCellsForThreads;
-#pragma omp parallel if (threaded)
-    {
-      RowBuffer buf;  // unused by the ordinary-store row loop
-#pragma omp for schedule(static)
-      for (int j = 0; j < ny; ++j) {
-        const std::size_t r = lat.index(0, j);
-        const double* src[Q];
-        double* dst[Q];
-        for (int k = 0; k < Q; ++k) {
-          const int o = D2Q9::opp[k];
-          src[k] = odd ? f + o * n + r - sh[k] : f + k * n + r;
-          dst[k] = odd ? f + k * n + r + sh[k] : f + o * n + r;
-        }
-        row(c_, src, dst, nx, gx, gy, buf);
+    sweep_rows<Forced, false>(lat, gx, gy, [&](std::size_t r, const double** src, double** dst) {
+      for (int k = 0; k < Q; ++k) {
+        const int o = D2Q9::opp[k];
+        src[k] = odd ? f + o * n + r - sh[k] : f + k * n + r;
+        dst[k] = odd ? f + k * n + r + sh[k] : f + o * n + r;
       }
-    }
+    });
   }
 
   Collision c_;

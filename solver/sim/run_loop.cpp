@@ -226,7 +226,7 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
   st.res.interrupted = false;
   while (st.mean.count() < steps) {
     model.step();
-    st.mean.add(snapshot(model));
+    st.mean.add(model);
     if (st.mean.count() == steps) break;
     const bool stopping = stop_requested(opt);
     if (ckpt.due(model.steps()) || (stopping && opt.checkpoint)) {

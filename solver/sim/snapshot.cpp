@@ -7,8 +7,14 @@ namespace lbde::sim {
 
 io::FieldSnapshot snapshot(const lb::Fluid& fluid, const units::UnitConverter& uc, const coupling::Coupler* coupler) {
   lb::MacroFields m;
-  fluid.fields(m);
   io::FieldSnapshot s;
+  snapshot_into(fluid, uc, coupler, s, m);
+  return s;
+}
+
+void snapshot_into(const lb::Fluid& fluid, const units::UnitConverter& uc, const coupling::Coupler* coupler,
+                   io::FieldSnapshot& s, lb::MacroFields& m) {
+  fluid.fields(m);
   s.nx = fluid.lattice().nx();
   s.ny = fluid.lattice().ny();
   s.h = uc.h();
@@ -41,11 +47,15 @@ io::FieldSnapshot snapshot(const lb::Fluid& fluid, const units::UnitConverter& u
       s.p[c] = 0.0;
     }
   }
-  return s;
 }
 
 io::FieldSnapshot snapshot(const Model& model) {
   return snapshot(*model.fluid(), *model.units(), model.coupler());
+}
+
+void FieldMean::add(const Model& model) {
+  snapshot_into(*model.fluid(), *model.units(), model.coupler(), now_, work_);
+  add(now_);
 }
 
 void FieldMean::add(const io::FieldSnapshot& now) {
@@ -100,7 +110,7 @@ io::FieldSnapshot advance_and_average(Model& model, long long steps) {
   FieldMean mean;
   for (long long s = 0; s < steps; ++s) {
     model.step();
-    mean.add(snapshot(model));
+    mean.add(model);
   }
   return mean.mean(model.steps(), model.time());
 }

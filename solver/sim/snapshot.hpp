@@ -12,11 +12,17 @@ namespace lbde::sim {
 io::FieldSnapshot snapshot(const lb::Fluid& fluid, const units::UnitConverter& uc,
                            const coupling::Coupler* coupler = nullptr);
 io::FieldSnapshot snapshot(const Model& model);
+// The same into existing storage (`m`: the lattice-unit moments), so that a per-step caller
+// allocates nothing once the vectors have their size.
+void snapshot_into(const lb::Fluid& fluid, const units::UnitConverter& uc, const coupling::Coupler* coupler,
+                   io::FieldSnapshot& s, lb::MacroFields& m);
 
 // The running sum of field snapshots behind output.mean_last (checkpointed with the run).
 class FieldMean {
  public:
   void add(const io::FieldSnapshot& s);
+  // Adds the model's current fields, through buffers kept between calls.
+  void add(const Model& model);
   long long count() const { return count_; }
   // The sum times 1 / count, stamped with the given step and time.
   io::FieldSnapshot mean(long long step, double time) const;
@@ -26,6 +32,8 @@ class FieldMean {
  private:
   io::FieldSnapshot sum_;
   long long count_ = 0;
+  io::FieldSnapshot now_;  // scratch: the latest snapshot (not part of the state)
+  lb::MacroFields work_;
 };
 
 // Advances the model `steps` more steps and returns the fluid fields averaged over those steps.

@@ -50,6 +50,7 @@ CASES = [
     ("two_resolutions", [("ny = 8", "ny = 8\nh = 1e-4")], "exactly one of domain.h, domain.nx, domain.ny"),
     ("no_resolution", [("ny = 8", "")], "exactly one of domain.h, domain.nx, domain.ny"),
     ("fractional_cells", [("ny = 8", "h = 3e-4")], "is not a whole number of cells"),
+    ("h_far_too_small", [("ny = 8", "h = 1e-80")], "cells: more than 1e6 along one side"),  # fuzz find: int overflow
     ("bad_model", [("lambda = 0.9", 'lambda = 0.9\nmodel = "mrt"')], "key 'collision.model': \"mrt\" is not one of"),
     ("bad_side_type", [('[boundary.top]\ntype = "wall"', '[boundary.top]\ntype = "slip"')], "key 'boundary.top.type': \"slip\" is not one of"),
     ("two_kinds_one_side", [('[boundary.top]\ntype = "wall"', '[boundary.top]\ntype = "wall"\npressure = 1.0')],

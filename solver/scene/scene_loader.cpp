@@ -31,6 +31,7 @@ void read_domain(TomlReader& r, DomainSpec& d, bool lattice) {
     const double rc = std::round(c);
     r.require(rc >= 1 && std::abs(c - rc) <= 1e-6 * rc, key,
               "length / h = " + fmt(c) + " is not a whole number of cells");
+    r.require(rc <= 1000000, key, "length / h = " + fmt(c) + " cells: more than 1e6 along one side");
     return int(rc);
   };
   if (auto h = r.number("domain.h")) {

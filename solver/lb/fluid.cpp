@@ -12,7 +12,7 @@ namespace lbde::lb {
 
 Fluid::Fluid(int nx, int ny, std::unique_ptr<CollideStream> sweep,
              std::vector<std::unique_ptr<Boundary>> boundaries, double gx, double gy, Storage storage)
-    : lat_(nx, ny), pop_(lat_), sweep_(std::move(sweep)), boundaries_(std::move(boundaries)),
+    : lat_(nx, ny), pop_(lat_, 1), sweep_(std::move(sweep)), boundaries_(std::move(boundaries)),
       gx_(gx), gy_(gy), storage_(storage) {
   std::stable_sort(boundaries_.begin(), boundaries_.end(),
                    [](const auto& a, const auto& b) { return a->stage() < b->stage(); });
@@ -21,6 +21,7 @@ Fluid::Fluid(int nx, int ny, std::unique_ptr<CollideStream> sweep,
   if (storage_ == Storage::in_place && !ready)
     throw std::invalid_argument("in-place (AA) storage: a boundary has no in-place form");
   in_place_ = storage_ != Storage::two_lattice && ready;
+  if (!in_place_) pop_.ensure_two();  // the in-place scheme keeps one array
 }
 
 void Fluid::init_equilibrium(double rho, double ux, double uy) {
@@ -40,7 +41,10 @@ void Fluid::init_equilibrium(const std::function<void(int, int, double&, double&
       // Populations carry j = rho u - F/2 so that the Guo velocity (eq. 4 shifted) equals u.
       const double vx = ux - 0.5 * gx_, vy = uy - 0.5 * gy_;
       const std::size_t p = lat_.index(i, j);
-      for (int k = 0; k < D2Q9::Q; ++k) pop_.cur(k)[p] = pop_.next(k)[p] = equilibrium(k, rho, vx, vy);
+      for (int k = 0; k < D2Q9::Q; ++k) {
+        pop_.cur(k)[p] = equilibrium(k, rho, vx, vy);
+        if (pop_.two()) pop_.next(k)[p] = pop_.cur(k)[p];
+      }
     }
   steps_ = 0;
   swapped_ = false;
@@ -52,6 +56,7 @@ Boundary& Fluid::add_boundary(std::unique_ptr<Boundary> b) {
     if (storage_ == Storage::in_place)
       throw std::invalid_argument("in-place (AA) storage: boundary '" + b->describe() + "' has no in-place form");
     unswap();
+    pop_.ensure_two();
     in_place_ = false;
   }
   boundaries_.push_back(std::move(b));
@@ -87,6 +92,7 @@ void Fluid::step() {
 
 void Fluid::unswap() {
   if (!swapped_) return;
+  pop_.ensure_two();
   // Gather the natural layout of every node into the second array (a push sweep reads no halo).
   for (int k = 0; k < D2Q9::Q; ++k)
     for (int j = 0; j < lat_.ny(); ++j)
@@ -118,7 +124,8 @@ void Fluid::save_state(std::ostream& out) const {
   put(out, std::int64_t(steps_));
   put(out, std::int64_t(in_place_ ? (swapped_ ? 2 : 1) : 0));  // storage and AA layout
   out.write(reinterpret_cast<const char*>(pop_.cur_base()), std::streamsize(count * sizeof(double)));
-  out.write(reinterpret_cast<const char*>(pop_.next_base()), std::streamsize(count * sizeof(double)));
+  if (!in_place_)  // the in-place scheme has one array
+    out.write(reinterpret_cast<const char*>(pop_.next_base()), std::streamsize(count * sizeof(double)));
 }
 
 void Fluid::load_state(std::istream& in) {
@@ -134,8 +141,8 @@ void Fluid::load_state(std::istream& in) {
     throw std::runtime_error(std::string("fluid state: saved with ") + (layout ? "in-place" : "two-lattice") +
                              " storage, this fluid uses " + (in_place_ ? "in-place" : "two-lattice") + " storage");
   const std::uint64_t count = std::uint64_t(D2Q9::Q) * lat_.padded_size();
-  for (double* buf : {pop_.cur_base(), pop_.next_base()})
-    if (!in.read(reinterpret_cast<char*>(buf), std::streamsize(count * sizeof(double))))
+  for (double* buf : {pop_.cur_base(), in_place_ ? nullptr : pop_.next_base()})
+    if (buf && !in.read(reinterpret_cast<char*>(buf), std::streamsize(count * sizeof(double))))
       throw std::runtime_error("fluid state: truncated stream");
   steps_ = steps;
   swapped_ = layout == 2;

@@ -66,8 +66,8 @@ class Fluid {
   // skip[i + nx j] >= 0 (e.g. a solid map's owners; nullptr: none) are not looked at. -1 if none.
   // One branch-free pass over the populations per row, cheap against a step.
   long long first_unbounded(double u_limit, const std::int32_t* skip) const;
-  // Exact state for checkpoint/restart: the storage, both population buffers and the step count
-  // (binary).
+  // Exact state for checkpoint/restart: the storage and its layout, the population array(s) (one
+  // in place, two otherwise) and the step count (binary).
   void save_state(std::ostream& out) const;
   // Reads what save_state wrote into a fluid built from the same scene; throws std::runtime_error
   // on a mismatch or a truncated stream.

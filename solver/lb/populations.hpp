@@ -1,6 +1,7 @@
 #pragma once
 // Distribution functions f_i stored as a structure of arrays: one contiguous, 64-byte aligned array
-// per direction over the padded lattice, in two copies (current state and the one being streamed to).
+// per direction over the padded lattice, in two copies (current state and the one being streamed
+// to) or, for the in-place scheme, one.
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -12,10 +13,16 @@ namespace lbde::lb {
 
 class Populations {
  public:
-  explicit Populations(const Lattice& lat)
-      : n_(lat.padded_size()), a_(allocate(D2Q9::Q * n_)), b_(allocate(D2Q9::Q * n_)) {}
+  // copies = 2: the current state and the one being streamed to; copies = 1: the current state
+  // only (the in-place AA scheme); the second copy is then allocated by ensure_two().
+  explicit Populations(const Lattice& lat, int copies = 2)
+      : n_(lat.padded_size()), a_(allocate(D2Q9::Q * n_)), b_(copies > 1 ? allocate(D2Q9::Q * n_) : nullptr) {}
   std::size_t padded_size() const { return n_; }
-  // Component k of the current state / of the state being written.
+  bool two() const { return bool(b_); }
+  void ensure_two() {
+    if (!b_) b_ = allocate(D2Q9::Q * n_);
+  }
+  // Component k of the current state / of the state being written (two copies only).
   double* cur(int k) { return a_.get() + k * n_; }
   const double* cur(int k) const { return a_.get() + k * n_; }
   double* next(int k) { return b_.get() + k * n_; }

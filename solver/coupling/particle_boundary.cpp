@@ -8,6 +8,10 @@ namespace lbde::coupling {
 
 using lb::D2Q9;
 
+namespace {
+constexpr std::size_t kMinLinksForThreads = 4096;  // below, a thread team costs more than it saves
+}  // namespace
+
 double link_wall_fraction(const DiskGeometry& g, std::size_t d, int i, int j, int k) {
   // |d + q e|^2 = r^2 with d = x_FB - c: a q^2 + 2 b q + c0 = 0, a = |e|^2, b = d.e, c0 = |d|^2 - r^2.
   const double dx = i - g.x[d], dy = j - g.y[d];
@@ -68,8 +72,12 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
       if (affected_[d]) scan_disk(lat, d);
   }
   links_.clear();
+  disk_begin_.assign(1, 0);
   fallbacks_ = 0;
-  for (const auto& v : per_disk_) links_.insert(links_.end(), v.begin(), v.end());
+  for (const auto& v : per_disk_) {
+    links_.insert(links_.end(), v.begin(), v.end());
+    disk_begin_.push_back(links_.size());
+  }
   if (scheme_ != BounceBack::bouzidi) return;
   for (BoundaryLink& L : links_) {
     L.q = link_wall_fraction(disks_, std::size_t(L.disk), L.i, L.j, L.k);
@@ -96,14 +104,31 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
   fx_.assign(nd, 0.0);
   fy_.assign(nd, 0.0);
   tq_.assign(nd, 0.0);
+  mass_.assign(nd, 0.0);
+  // Links are grouped by disk and a disk's links run on one thread in a fixed order, so every sum
+  // is the same whatever the thread count. No link writes what another reads: each writes the
+  // population entering its FB node from its solid node, and links read FB nodes' post-collision
+  // populations and populations entering from fluid nodes.
+  const long ndisks = disk_begin_.empty() ? 0 : long(std::min(disk_begin_.size() - 1, nd));
+  const bool threaded = links_.size() >= kMinLinksForThreads;
+#pragma omp parallel for schedule(dynamic, 8) if (threaded)
+  for (long d = 0; d < ndisks; ++d) mass_[std::size_t(d)] = exchange_disk(std::size_t(d), fn, at);
   double mass = 0.0;
-  // Links are grouped by disk, so each disk's sums run in a fixed order: deterministic.
+  for (std::size_t d = 0; d < nd; ++d) mass += mass_[d];  // disk order: deterministic
+  link_mass_ = mass;
+  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class Layout>
+double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& at) {
   // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
   // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
+  double mass = 0.0;
   // A node's links are consecutive (scan_disk): its density is summed once for all of them.
   std::size_t rho_node = std::size_t(-1);
   double rho = 0.0;
-  for (const BoundaryLink& L : links_) {
+  for (std::size_t l = disk_begin_[d]; l < disk_begin_[d + 1]; ++l) {
+    const BoundaryLink& L = links_[l];
     const int k = L.k, o = D2Q9::opp[k];
     // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
     const double fk = fn[at.post(k, L.p)];
@@ -111,7 +136,7 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
     const double q = L.q;
     const double wx = L.i + q * D2Q9::ex[k], wy = L.j + q * D2Q9::ey[k];
     double ubx, uby;
-    disks_.surface_velocity(std::size_t(L.disk), wx, wy, ubx, uby);
+    disks_.surface_velocity(d, wx, wy, ubx, uby);
     const double eu = D2Q9::ex[k] * ubx + D2Q9::ey[k] * uby;
     // Density of the FB node: the sum of its post-collision populations (the links write only
     // populations entering the node, never its post-collision ones, so the sum holds for all).
@@ -123,7 +148,7 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
     const double alpha = 3.0 * D2Q9::w[k] * rho;
-    const double moving = -2.0 * alpha * eu;      // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
+    const double moving = -2.0 * alpha * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
     double fo;
     if (!L.interpolated) {
       // f_{-sigma i}(x_FB, t + dt) = f_{sigma i}(x_FB, t+) - 2 alpha V_b . e_i   (paper eq. 6)
@@ -139,19 +164,17 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
       fo = (fk + (2.0 * q - 1.0) * fn[at.post(o, L.p)] + moving) / (2.0 * q);
     }
     fn[at.entering(o, L.p)] = fo;  // f_o(x_FB, t + dt), the population entering x_FB from the wall
-    mass += fo - fk;  // f_k left the fluid into the SB node, f_o entered it
+    mass += fo - fk;               // f_k left the fluid into the SB node, f_o entered it
     // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et
     // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).
     const double f = fk + fo;
     const double Fx = f * D2Q9::ex[k], Fy = f * D2Q9::ey[k];
-    const std::size_t d = std::size_t(L.disk);
     fx_[d] += Fx;
     fy_[d] += Fy;
     // T_sigma = r_c x F_sigma, r_c from the centre to the wall point of the link   (paper eq. 8)
     tq_[d] += (wx - disks_.x[d]) * Fy - (wy - disks_.y[d]) * Fx;
   }
-  link_mass_ = mass;
-  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return mass;
 }
 
 }  // namespace lbde::coupling

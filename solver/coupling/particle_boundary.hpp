@@ -68,6 +68,9 @@ class ParticleBoundary final : public lb::Boundary {
  private:
   template <class Layout>
   void exchange(double* f, const Layout& at);
+  // The links of disk d; returns the fluid mass they added.
+  template <class Layout>
+  double exchange_disk(std::size_t d, double* f, const Layout& at);
   const SolidMap& map_;
   const DiskGeometry& disks_;
   BounceBack scheme_;
@@ -75,6 +78,8 @@ class ParticleBoundary final : public lb::Boundary {
   std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order
   std::vector<std::uint8_t> affected_;               // scratch of rebuild_links
   std::vector<BoundaryLink> links_;                  // all links, disk after disk
+  std::vector<std::size_t> disk_begin_;              // links of disk d: [disk_begin_[d], disk_begin_[d + 1])
+  std::vector<double> mass_;                         // scratch: link mass per disk
   std::size_t fallbacks_ = 0;
   std::vector<double> fx_, fy_, tq_;
   double link_mass_ = 0;

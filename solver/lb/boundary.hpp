@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lb/lattice.hpp"
+#include "lb/layout.hpp"
 #include "lb/populations.hpp"
 
 namespace lbde::lb {
@@ -29,21 +30,5 @@ class Boundary {
 };
 
 inline void Boundary::fill_ghosts(const Lattice&, double*, double, double) {}
-
-// Where a boundary finds a node's populations, in the two layouts it meets: after a (two-lattice or
-// odd AA) push sweep (`Streamed`) and after an even AA sweep (`Swapped`). entering(k, p): the
-// population k that enters node p; post(k, p): node p's own post-collision population k.
-struct StreamedLayout {
-  std::size_t n;
-  const Lattice& lat;
-  std::size_t entering(int k, std::size_t p) const { return k * n + p; }
-  std::size_t post(int k, std::size_t p) const { return k * n + p + lat.shift(k); }
-};
-struct SwappedLayout {
-  std::size_t n;
-  const Lattice& lat;
-  std::size_t entering(int k, std::size_t p) const { return D2Q9::opp[k] * n + p - lat.shift(k); }
-  std::size_t post(int k, std::size_t p) const { return D2Q9::opp[k] * n + p; }
-};
 
 }  // namespace lbde::lb

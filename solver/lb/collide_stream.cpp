@@ -10,6 +10,7 @@
 
 #include "lb/collision_bgk.hpp"
 #include "lb/collision_trt.hpp"
+#include "lb/layout.hpp"
 
 // x86-64 builds that do not target AVX2 themselves (the default: no -march=native) carry AVX2 and
 // AVX-512 variants of the row loop as well and choose one at run time from the CPU's features.
@@ -280,13 +281,11 @@ class CollideStreamSweep final : public CollideStream {
 
   template <bool Forced, bool Streaming>
   void sweep(const Lattice& lat, const double* f, double* fn, double gx, double gy) const {
-    const std::size_t n = lat.padded_size();
-    std::ptrdiff_t sh[Q];
-    for (int k = 0; k < Q; ++k) sh[k] = lat.shift(k);
+    const StreamedLayout at{lat.padded_size(), lat};
     sweep_rows<Forced, Streaming>(lat, gx, gy, [&](std::size_t r, const double** src, double** dst) {
       for (int k = 0; k < Q; ++k) {
-        src[k] = f + k * n + r;
-        dst[k] = fn + k * n + r + sh[k];  // push streaming target, paper eq. 5
+        src[k] = f + at.entering(k, r);
+        dst[k] = fn + at.post(k, r);  // push streaming target x + e_k, paper eq. 5
       }
     });
   }
@@ -298,14 +297,14 @@ class CollideStreamSweep final : public CollideStream {
   // was just read, so nothing is read for ownership (144 B per node).
   template <bool Forced>
   void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const {
-    const std::size_t n = lat.padded_size();
-    std::ptrdiff_t sh[Q];
-    for (int k = 0; k < Q; ++k) sh[k] = lat.shift(k);
+    // Even: read the natural layout, write the swapped one; odd: read the swapped layout, write
+    // the natural one (the places a push sweep writes).
+    const StreamedLayout streamed{lat.padded_size(), lat};
+    const SwappedLayout swapped{lat.padded_size(), lat};
     sweep_rows<Forced, false>(lat, gx, gy, [&](std::size_t r, const double** src, double** dst) {
       for (int k = 0; k < Q; ++k) {
-        const int o = D2Q9::opp[k];
-        src[k] = odd ? f + o * n + r - sh[k] : f + k * n + r;
-        dst[k] = odd ? f + k * n + r + sh[k] : f + o * n + r;
+        src[k] = f + (odd ? swapped.entering(k, r) : streamed.entering(k, r));
+        dst[k] = f + (odd ? streamed.post(k, r) : swapped.post(k, r));
       }
     });
   }

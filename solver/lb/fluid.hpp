@@ -11,6 +11,7 @@
 #include "lb/boundary.hpp"
 #include "lb/collide_stream.hpp"
 #include "lb/lattice.hpp"
+#include "lb/layout.hpp"
 #include "lb/moments.hpp"
 #include "lb/populations.hpp"
 
@@ -82,7 +83,8 @@ class Fluid {
   std::vector<std::unique_ptr<Boundary>> boundaries_;
   // Index of the post-stream population k of padded node p in the current array.
   std::size_t slot(int k, std::size_t p) const {
-    return swapped_ ? D2Q9::opp[k] * lat_.padded_size() + p - lat_.shift(k) : k * lat_.padded_size() + p;
+    return swapped_ ? SwappedLayout{lat_.padded_size(), lat_}.entering(k, p)
+                    : StreamedLayout{lat_.padded_size(), lat_}.entering(k, p);
   }
   // Brings a swapped in-place state back to the natural layout (when leaving the AA pattern).
   void unswap();

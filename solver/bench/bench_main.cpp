@@ -318,7 +318,7 @@ void register_scenes(const Settings& s) {
           st.counters["free_disks"] = double(sc.free_disks());
           st.counters["disks"] = sc.engine ? double(sc.engine->size()) : 0.0;
           st.counters["substeps"] = double(sc.substeps());
-          st.counters["links"] = sc.coupler ? double(sc.coupler->particle_boundary().links().size()) : 0.0;
+          st.counters["links"] = sc.coupler ? double(sc.coupler->particle_boundary().link_count()) : 0.0;
           st.counters["load1"] = load1();
         });
       }

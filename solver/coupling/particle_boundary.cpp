@@ -71,22 +71,26 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
     for (std::size_t d = 0; d < nd; ++d)
       if (affected_[d]) scan_disk(lat, d);
   }
-  links_.clear();
-  disk_begin_.assign(1, 0);
+  nlinks_ = 0;
   fallbacks_ = 0;
-  for (const auto& v : per_disk_) {
-    links_.insert(links_.end(), v.begin(), v.end());
-    disk_begin_.push_back(links_.size());
-  }
+  for (const auto& v : per_disk_) nlinks_ += v.size();
   if (scheme_ != BounceBack::bouzidi) return;
-  for (BoundaryLink& L : links_) {
-    L.q = link_wall_fraction(disks_, std::size_t(L.disk), L.i, L.j, L.k);
-    L.interpolated = L.q >= 0.5 || L.second_fluid;
-    if (!L.interpolated) {
-      L.q = 0.5;
-      ++fallbacks_;
+  for (auto& v : per_disk_)
+    for (BoundaryLink& L : v) {
+      L.q = link_wall_fraction(disks_, std::size_t(L.disk), L.i, L.j, L.k);
+      L.interpolated = L.q >= 0.5 || L.second_fluid;
+      if (!L.interpolated) {
+        L.q = 0.5;
+        ++fallbacks_;
+      }
     }
-  }
+}
+
+std::vector<BoundaryLink> ParticleBoundary::links() const {
+  std::vector<BoundaryLink> all;
+  all.reserve(nlinks_);
+  for (const auto& v : per_disk_) all.insert(all.end(), v.begin(), v.end());
+  return all;
 }
 
 void ParticleBoundary::apply(const lb::Lattice& lat, double* fn, double, double) {
@@ -109,8 +113,8 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
   // is the same whatever the thread count. No link writes what another reads: each writes the
   // population entering its FB node from its solid node, and links read FB nodes' post-collision
   // populations and populations entering from fluid nodes.
-  const long ndisks = disk_begin_.empty() ? 0 : long(std::min(disk_begin_.size() - 1, nd));
-  const bool threaded = links_.size() >= kMinLinksForThreads;
+  const long ndisks = long(std::min(per_disk_.size(), nd));
+  const bool threaded = nlinks_ >= kMinLinksForThreads;
 #pragma omp parallel for schedule(dynamic, 8) if (threaded)
   for (long d = 0; d < ndisks; ++d) mass_[std::size_t(d)] = exchange_disk(std::size_t(d), fn, at);
   double mass = 0.0;
@@ -127,8 +131,7 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& 
   // A node's links are consecutive (scan_disk): its density is summed once for all of them.
   std::size_t rho_node = std::size_t(-1);
   double rho = 0.0;
-  for (std::size_t l = disk_begin_[d]; l < disk_begin_[d + 1]; ++l) {
-    const BoundaryLink& L = links_[l];
+  for (const BoundaryLink& L : per_disk_[d]) {
     const int k = L.k, o = D2Q9::opp[k];
     // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
     const double fk = fn[at.post(k, L.p)];

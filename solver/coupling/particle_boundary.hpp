@@ -52,7 +52,9 @@ class ParticleBoundary final : public lb::Boundary {
   std::string describe() const override;
 
   BounceBack scheme() const { return scheme_; }
-  const std::vector<BoundaryLink>& links() const { return links_; }
+  // Every link, disk after disk (a copy, for inspection), and their number.
+  std::vector<BoundaryLink> links() const;
+  std::size_t link_count() const { return nlinks_; }
   // Links of the last rebuild that fell back to simple bounce-back (bouzidi only).
   std::size_t fallback_links() const { return fallbacks_; }
   // Force and torque on each disk from the last step's links (before the two-step average).
@@ -77,8 +79,7 @@ class ParticleBoundary final : public lb::Boundary {
   void scan_disk(const lb::Lattice& lat, std::size_t d);
   std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order
   std::vector<std::uint8_t> affected_;               // scratch of rebuild_links
-  std::vector<BoundaryLink> links_;                  // all links, disk after disk
-  std::vector<std::size_t> disk_begin_;              // links of disk d: [disk_begin_[d], disk_begin_[d + 1])
+  std::size_t nlinks_ = 0;                           // links of all disks
   std::vector<double> mass_;                         // scratch: link mass per disk
   std::size_t fallbacks_ = 0;
   std::vector<double> fx_, fy_, tq_;

@@ -361,9 +361,11 @@ TEST(Coupling, IncrementalLinkRebuildEqualsAFullRebuild) {
     inc.rebuild_links(lat, ch);
     coupling::ParticleBoundary full(map, g, coupling::BounceBack::bouzidi);
     full.rebuild_links(lat, ch);  // first call: every disk scanned
-    ASSERT_EQ(inc.links().size(), full.links().size()) << "move " << move;
-    for (std::size_t k = 0; k < full.links().size(); ++k) {
-      const auto &a = inc.links()[k], &b = full.links()[k];
+    const auto inc_links = inc.links(), full_links = full.links();
+    ASSERT_EQ(inc_links.size(), full_links.size()) << "move " << move;
+    ASSERT_EQ(inc.link_count(), inc_links.size());
+    for (std::size_t k = 0; k < full_links.size(); ++k) {
+      const auto &a = inc_links[k], &b = full_links[k];
       EXPECT_TRUE(a.p == b.p && a.k == b.k && a.disk == b.disk && a.q == b.q && a.interpolated == b.interpolated &&
                   a.second_fluid == b.second_fluid)
           << "move " << move << " link " << k;

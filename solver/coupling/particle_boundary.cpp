@@ -73,7 +73,20 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   }
   nlinks_ = 0;
   fallbacks_ = 0;
-  for (const auto& v : per_disk_) nlinks_ += v.size();
+  offset_.assign(per_disk_.size() + 1, 0);
+  for (std::size_t d = 0; d < per_disk_.size(); ++d) offset_[d + 1] = offset_[d] + per_disk_[d].size();
+  nlinks_ = offset_.back();
+  rho_.resize(nlinks_);
+  // Visit the disks row by row (box origin j0, then i0, then index): neighbouring disks share
+  // cache lines of the populations, so a band of rows stays in cache while its disks' links run.
+  // Each disk's sums are its own, over its links in their fixed order: the visiting order and
+  // the threads change no bit.
+  order_.resize(per_disk_.size());
+  for (std::size_t d = 0; d < order_.size(); ++d) order_[d] = std::uint32_t(d);
+  std::sort(order_.begin(), order_.end(), [this](std::uint32_t a, std::uint32_t b) {
+    const SolidMap::Box &ba = map_.box(a), &bb = map_.box(b);
+    return ba.j0 != bb.j0 ? ba.j0 < bb.j0 : ba.i0 != bb.i0 ? ba.i0 < bb.i0 : a < b;
+  });
   if (scheme_ != BounceBack::bouzidi) return;
   for (auto& v : per_disk_)
     for (BoundaryLink& L : v) {
@@ -115,8 +128,11 @@ void ParticleBoundary::exchange(double* fn, const Layout& at) {
   // populations and populations entering from fluid nodes.
   const long ndisks = long(std::min(per_disk_.size(), nd));
   const bool threaded = nlinks_ >= kMinLinksForThreads;
-#pragma omp parallel for schedule(dynamic, 8) if (threaded)
-  for (long d = 0; d < ndisks; ++d) mass_[std::size_t(d)] = exchange_disk(std::size_t(d), fn, at);
+#pragma omp parallel for schedule(static) if (threaded)
+  for (long n = 0; n < long(order_.size()); ++n) {
+    const std::size_t d = order_[std::size_t(n)];
+    if (long(d) < ndisks) mass_[d] = exchange_disk(d, fn, at);
+  }
   double mass = 0.0;
   for (std::size_t d = 0; d < nd; ++d) mass += mass_[d];  // disk order: deterministic
   link_mass_ = mass;
@@ -127,30 +143,42 @@ template <class Layout>
 double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& at) {
   // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
   // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
-  double mass = 0.0;
-  // A node's links are consecutive (scan_disk): its density is summed once for all of them.
+  const std::vector<BoundaryLink>& links = per_disk_[d];
+  const std::size_t nl = links.size();
+  double* rho = rho_.data() + offset_[d];
+  // Pass 1: density of each FB node, the sum of its post-collision populations (the links write
+  // only populations entering a node, never its post-collision ones, so the sum holds for all its
+  // links). A node's links are consecutive (scan_disk): summed once per node. The loads of one
+  // node do not wait on another's, so the misses of the disk's nodes overlap; pass 2 then finds
+  // the same cache lines near.
   std::size_t rho_node = std::size_t(-1);
-  double rho = 0.0;
-  for (const BoundaryLink& L : per_disk_[d]) {
+  double r = 0.0;
+  for (std::size_t l = 0; l < nl; ++l) {
+    const std::size_t p = links[l].p;
+    if (p != rho_node) {
+      r = 0.0;
+      for (int m = 0; m < D2Q9::Q; ++m) r += fn[at.post(m, p)];
+      rho_node = p;
+    }
+    rho[l] = r;
+  }
+  // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals.
+  const double xc = disks_.x[d], yc = disks_.y[d];
+  const double vx = disks_.vx[d], vy = disks_.vy[d], om = disks_.omega[d];
+  double mass = 0.0, sfx = 0.0, sfy = 0.0, stq = 0.0;
+  for (std::size_t l = 0; l < nl; ++l) {
+    const BoundaryLink& L = links[l];
     const int k = L.k, o = D2Q9::opp[k];
     // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
     const double fk = fn[at.post(k, L.p)];
     // Boundary velocity at the wall point x_FB + q e_k, V_b = v + omega x r (paper eq. 6; simple: q = 1/2).
     const double q = L.q;
-    const double wx = L.i + q * D2Q9::ex[k], wy = L.j + q * D2Q9::ey[k];
-    double ubx, uby;
-    disks_.surface_velocity(d, wx, wy, ubx, uby);
+    const double rx = L.i + q * D2Q9::ex[k] - xc, ry = L.j + q * D2Q9::ey[k] - yc;
+    const double ubx = vx - om * ry, uby = vy + om * rx;  // DiskGeometry::surface_velocity
     const double eu = D2Q9::ex[k] * ubx + D2Q9::ey[k] * uby;
-    // Density of the FB node: the sum of its post-collision populations (the links write only
-    // populations entering the node, never its post-collision ones, so the sum holds for all).
-    if (L.p != rho_node) {
-      rho = 0.0;
-      for (int m = 0; m < D2Q9::Q; ++m) rho += fn[at.post(m, L.p)];
-      rho_node = L.p;
-    }
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
-    const double alpha = 3.0 * D2Q9::w[k] * rho;
+    const double alpha = 3.0 * D2Q9::w[k] * rho[l];
     const double moving = -2.0 * alpha * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
     double fo;
     if (!L.interpolated) {
@@ -172,11 +200,14 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& 
     // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).
     const double f = fk + fo;
     const double Fx = f * D2Q9::ex[k], Fy = f * D2Q9::ey[k];
-    fx_[d] += Fx;
-    fy_[d] += Fy;
+    sfx += Fx;
+    sfy += Fy;
     // T_sigma = r_c x F_sigma, r_c from the centre to the wall point of the link   (paper eq. 8)
-    tq_[d] += (wx - disks_.x[d]) * Fy - (wy - disks_.y[d]) * Fx;
+    stq += rx * Fy - ry * Fx;
   }
+  fx_[d] = sfx;
+  fy_[d] = sfy;
+  tq_[d] = stq;
   return mass;
 }
 

@@ -80,6 +80,9 @@ class ParticleBoundary final : public lb::Boundary {
   std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order
   std::vector<std::uint8_t> affected_;               // scratch of rebuild_links
   std::size_t nlinks_ = 0;                           // links of all disks
+  std::vector<std::size_t> offset_;                  // first link of each disk in rho_ (size disks + 1)
+  std::vector<double> rho_;                          // scratch: FB node density of each link
+  std::vector<std::uint32_t> order_;                 // disks in row order of their boxes (cache reuse)
   std::vector<double> mass_;                         // scratch: link mass per disk
   std::size_t fallbacks_ = 0;
   std::vector<double> fx_, fy_, tq_;

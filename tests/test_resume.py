@@ -131,8 +131,8 @@ normal = [0.0, 1.0]
 APPENDED = ("timeseries.csv", "particles_series.csv", "contacts.csv", "hydro_forces.csv", "bond_breaks.csv",
             "removed.csv")
 # summary.json keys that legitimately differ: wall-clock figures and the checkpoint bookkeeping.
-WALL_KEYS = {"wall_time_s", "step_time_s", "steps_per_s", "mlups", "dem_disk_steps_per_s", "resumed_from_step",
-             "checkpoint_step"}
+WALL_KEYS = {"wall_time_s", "step_time_s", "step_parts_s", "steps_per_s", "mlups", "dem_disk_steps_per_s",
+             "resumed_from_step", "checkpoint_step"}
 
 
 def env_threads(threads):

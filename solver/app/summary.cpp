@@ -66,6 +66,10 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
                      {"nodes_covered", L.nodes_covered}, {"nodes_uncovered", L.nodes_uncovered},
                      {"mass_covered", uc.mass_per_depth_to_si(L.covered)},
                      {"mass_uncovered", uc.mass_per_depth_to_si(L.uncovered)}};
+    // Wall-clock seconds of each part of the coupled steps of this process (Coupler::timers()).
+    const auto& t = c->timers();
+    j["step_parts_s"] = {{"map", t.map_s}, {"collide_stream", t.collide_stream_s},
+                         {"forces", t.forces_s}, {"dem", t.dem_s}, {"steps", t.steps}};
   }
 }
 

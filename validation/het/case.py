@@ -6,10 +6,11 @@ Modes
            NaN, the mass of the sample accounted for (remaining + removed = M0), eroded disks
            removed. A sink laid over part of the sample forces removals to happen.
   reduced  (ci/report default): the paper's geometry and dP for the three cohesions over
-           REDUCED_TIME = 40 s (long enough for C/d = 2.53 N/m to level off; about 6 minutes for
-           the three runs on 2 cores). Reduced = without the onset study.
-  full     (ci/report --full): the same over FULL_TIME, plus the onset study (a sweep in dP at
-           the middle cohesion, 4 more runs).
+           REDUCED_TIME = 40 s, with the scene's damping (Cundall local damping 0.2, YADE's
+           default), plus the damping study: the same three samples undamped over STUDY_TIME
+           (about 9 minutes for the six runs on 2 cores).
+  full     (ci/report --full): the same over FULL_TIME, the damping study over FULL_TIME / 2,
+           plus the onset study (a sweep in dP for every cohesion).
 Usage: case.py --lbde PATH --reports DIR --mode smoke|reduced|full --work DIR
 """
 from __future__ import annotations
@@ -27,9 +28,10 @@ sys.path.insert(0, str(HERE))
 import run_het  # noqa: E402
 
 REDUCED_TIME = 40.0        # s simulated per run (ci/report default)
-FULL_TIME = 40.0           # s simulated per run (ci/report --full)
-ONSET_DP = (0.05, 0.1, 0.4, 0.8)   # Pa: the dP sweep of the onset study (plus the paper's 0.2)
-ONSET_COHESION = 1.01      # N/m, the middle cohesion for the sweep
+STUDY_TIME = 20.0          # s simulated per undamped run of the damping study (ci/report default)
+FULL_TIME = 80.0           # s simulated per run (ci/report --full)
+STUDY_DAMPING = 0.0        # the damping study's runs: Cundall local damping off
+ONSET_DP = (0.1, 0.4, 0.8)  # Pa: the dP sweep of the onset study (plus the paper's 0.2), every cohesion
 
 
 def smoke(lbde: str, work: Path) -> int:
@@ -84,14 +86,21 @@ def main():
     if a.mode == "smoke":
         sys.exit(1 if smoke(a.lbde, a.work) else 0)
     T = REDUCED_TIME if a.mode == "reduced" else FULL_TIME
+    T_study = STUDY_TIME if a.mode == "reduced" else FULL_TIME / 2.0
     sample = run_het.prepare_sample(a.lbde, a.work, run_het.L_BOX, run_het.L_BOX / 3.0)
     jobs = run_het.default_jobs()  # concurrent runs, each single-threaded when more than one
     thr = 1 if jobs > 1 else None
-    calls = [lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, run_het.DP_PAPER, T,
-                                         f"C{C:g}_dP{run_het.DP_PAPER:g}", threads=thr) for C in run_het.COHESIONS]
+    dp0 = run_het.DP_PAPER
+    calls = [lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp0, T, f"C{C:g}_dP{dp0:g}", threads=thr)
+             for C in run_het.COHESIONS]
+    # Damping study: the same samples with the DE damping off (every cohesion, the paper's dP).
+    calls += [lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp0, T_study, f"C{C:g}_dP{dp0:g}_undamped",
+                                          extra_sets=[f"dem.local_damping={STUDY_DAMPING!r}"], threads=thr)
+              for C in run_het.COHESIONS]
     if a.mode == "full":
-        calls += [lambda dp=dp: run_het.run_het(a.lbde, a.work, sample, ONSET_COHESION, dp, T,
-                                                f"C{ONSET_COHESION:g}_dP{dp:g}", threads=thr) for dp in ONSET_DP]
+        calls += [lambda C=C, dp=dp: run_het.run_het(a.lbde, a.work, sample, C, dp, T, f"C{C:g}_dP{dp:g}",
+                                                     threads=thr)
+                  for C in run_het.COHESIONS for dp in ONSET_DP]
     outs = run_het.parallel_runs(jobs, calls)
     runs, extra = outs[:len(run_het.COHESIONS)], outs[len(run_het.COHESIONS):]
     cmd = [sys.executable, str(HERE / "report.py"), "--runs", *map(str, runs), "--extra-runs", *map(str, extra),

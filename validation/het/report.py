@@ -371,16 +371,40 @@ def fig_bond_failures(runs):
     return fig
 
 
-def fig_extra(extra: list):
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.6, 4.0))
+def fig_study_series(extra: list):
+    """Me/M0 against time for every run of the studies: colour = cohesion, line style = damping."""
     cohs = sorted({e["C/d [N/m]"] for e in extra})
-    for k, c in enumerate(cohs):
-        es = sorted([e for e in extra if e["C/d [N/m]"] == c], key=lambda e: e["dP [Pa]"])
+    damps = sorted({e["local damping"] for e in extra}, reverse=True)
+    dps = sorted({e["dP [Pa]"] for e in extra})
+    fig, ax = plt.subplots(figsize=(7.2, 4.4))
+    styles = ["-", "--", ":", "-."]
+    for e in extra:
+        k = cohs.index(e["C/d [N/m]"])
+        ls = styles[damps.index(e["local damping"]) % 4]
+        lw = 0.8 + 0.8 * dps.index(e["dP [Pa]"]) / max(1, len(dps) - 1)
+        ax.plot(e["_t"], e["_fraction"], ls, color=COLOURS[k % 6], lw=lw,
+                label=f"C/d = {e['C/d [N/m]']:g} N/m, damping {e['local damping']:g}, dP = {e['dP [Pa]']:g} Pa")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("eroded mass fraction Me/M0 [-]")
+    ax.set_ylim(-0.02, 1.05)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=6, loc="best")
+    ax.set_title("Studies: Me/M0 against time (colour: cohesion; line style: Cundall local damping)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def fig_extra(extra: list):
+    groups = _study_groups(extra, "dP [Pa]", ("C/d [N/m]", "local damping"))
+    if not groups:
+        return None
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.6, 4.0))
+    for k, ((c, dmp), es) in enumerate(groups.items()):
         dp = [e["dP [Pa]"] for e in es]
         fr = [e["final Me/M0"] for e in es]
         pi = [e["tau0 t/(C/d)"] for e in es]
-        ax1.plot(dp, fr, "o-", color=COLOURS[k % 6], label=f"C/d = {c:g} N/m")
-        ax2.plot(pi, fr, "o-", color=COLOURS[k % 6], label=f"C/d = {c:g} N/m")
+        ax1.plot(dp, fr, "o-", color=COLOURS[k % 6], label=f"C/d = {c:g} N/m, damping {dmp:g}")
+        ax2.plot(pi, fr, "o-", color=COLOURS[k % 6], label=f"C/d = {c:g} N/m, damping {dmp:g}")
     for ax in (ax1, ax2):
         ax.axhline(ONSET_FRACTION, color="0.5", ls=":", lw=0.8)
         ax.grid(True, which="both", alpha=0.3)
@@ -392,7 +416,7 @@ def fig_extra(extra: list):
             ax.set_xscale("log")
     ax1.set_xlabel("pressure drop dP [Pa]")
     ax2.set_xlabel("tau0 t / (C/d) = initial shear force on a grain / bond strength [-]", fontsize=9)
-    fig.suptitle("Extra runs: eroded fraction at the end of each run", fontsize=10)
+    fig.suptitle("Onset study (dP sweeps): eroded fraction at the end of each run", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -405,33 +429,69 @@ def extra_row(run_dir: Path) -> dict:
     me = ts["removed_mass"]
     frac = float(me[-1] / float(m["M0"])) if me.size else float("nan")
     tau0 = float(erosion.shear_stress(float(m["d_h"]), float(m["dP"]), float(m["L"])))  # eq. 10
+    fr = ts["removed_mass"] / float(m["M0"])
+    t25, t50 = (erosion.time_to_fraction(ts["time"], fr, lv) for lv in (0.25, 0.5))
     return {"run": r.name, "status": s.get("status"), "C/d [N/m]": float(m["cohesion_over_d"]),
-            "dP [Pa]": float(m["dP"]), "tau0 [Pa]": tau0, "tau0 t/(C/d)": force_ratio(m),
+            "dP [Pa]": float(m["dP"]), "local damping": float(run_damping(r)),
+            "tau0 [Pa]": tau0, "tau0 t/(C/d)": force_ratio(m),
             "simulated time [s]": float(s.get("time", ts["time"][-1] if ts["time"].size else 0)),
-            "final Me/M0": frac,
+            "final Me/M0": frac, "t(Me/M0=0.25) [s]": t25 if t25 is not None else "never",
+            "t(Me/M0=0.5) [s]": t50 if t50 is not None else "never",
             "removed grains": _last(ts, "removed_count"), "bonds broken": _last(ts, "bonds_broken"),
-            "bonds created": _get(s, "dem", "bonds_created")}
+            "bonds created": _get(s, "dem", "bonds_created"),
+            "_t": ts["time"], "_fraction": fr}
+
+
+def run_damping(r) -> float:
+    """The run's Cundall local damping coefficient (het_meta.json, else the scene in summary.json)."""
+    v = r.meta.get("local_damping", _get(r.summary, "scene", "dem", "local_damping", default=0.0))
+    return float(v or 0.0)
+
+
+def _study_groups(extra: list, key: str, fixed: tuple) -> dict:
+    """Runs grouped by the values of `fixed` (keys), each group sorted by `key`; groups of one run dropped."""
+    groups = {}
+    for e in extra:
+        groups.setdefault(tuple(e[k] for k in fixed), []).append(e)
+    return {g: sorted(es, key=lambda e: e[key]) for g, es in sorted(groups.items())
+            if len({e[key] for e in es}) > 1}
 
 
 def onset_text(extra: list) -> list:
+    """The dP sweeps (same cohesion and damping): between which pressure drops erosion starts."""
     out = []
-    for c in sorted({e["C/d [N/m]"] for e in extra}):
-        es = sorted([e for e in extra if e["C/d [N/m]"] == c], key=lambda e: e["dP [Pa]"])
+    for (c, dmp), es in _study_groups(extra, "dP [Pa]", ("C/d [N/m]", "local damping")).items():
+        lab = f"C/d = {c:g} N/m, local damping {dmp:g}"
         no = [e for e in es if not (e["final Me/M0"] >= ONSET_FRACTION)]
         yes = [e for e in es if e["final Me/M0"] >= ONSET_FRACTION]
         if yes and no:
             lo = max((e for e in no if e["dP [Pa]"] < yes[0]["dP [Pa]"]), key=lambda e: e["dP [Pa]"],
                      default=None)
             hi = yes[0]
-            out.append(f"C/d = {c:g} N/m: erosion (final Me/M0 >= {ONSET_FRACTION:g}) starts between "
+            out.append(f"{lab}: erosion (final Me/M0 >= {ONSET_FRACTION:g}) starts between "
                        f"dP = {_f(lo['dP [Pa]']) if lo else '–'} Pa (tau0 t/(C/d) = "
                        f"{_f(lo['tau0 t/(C/d)'], '.3g') if lo else '–'}) and dP = {_f(hi['dP [Pa]'])} Pa "
                        f"(tau0 t/(C/d) = {_f(hi['tau0 t/(C/d)'], '.3g')}) for the simulated durations.")
         elif yes:
-            out.append(f"C/d = {c:g} N/m: every run of the study erodes (lowest dP = {_f(yes[0]['dP [Pa]'])} Pa).")
+            out.append(f"{lab}: every run of the sweep erodes (lowest dP = {_f(yes[0]['dP [Pa]'])} Pa).")
         else:
-            out.append(f"C/d = {c:g} N/m: no run of the study erodes (highest dP = {_f(es[-1]['dP [Pa]'])} Pa, "
+            out.append(f"{lab}: no run of the sweep erodes (highest dP = {_f(es[-1]['dP [Pa]'])} Pa, "
                        f"tau0 t/(C/d) = {_f(es[-1]['tau0 t/(C/d)'], '.3g')}).")
+    return out
+
+
+def damping_text(extra: list) -> list:
+    """The damping study (same cohesion and dP, several local damping values), run by run."""
+    out = []
+    for (c, dp), es in _study_groups(extra, "local damping", ("C/d [N/m]", "dP [Pa]")).items():
+        parts = []
+        for e in es:
+            t25, t50 = e["t(Me/M0=0.25) [s]"], e["t(Me/M0=0.5) [s]"]
+            parts.append(f"damping {e['local damping']:g}: final Me/M0 = {e['final Me/M0']:.3g} after "
+                         f"{e['simulated time [s]']:.3g} s, t(0.25) = {_f(t25, '.3g') if isinstance(t25, float) else t25}, "
+                         f"t(0.5) = {_f(t50, '.3g') if isinstance(t50, float) else t50}, "
+                         f"bonds broken {e['bonds broken']} of {e['bonds created']}")
+        out.append(f"C/d = {c:g} N/m, dP = {dp:g} Pa: " + "; ".join(parts) + ".")
     return out
 
 
@@ -486,13 +546,26 @@ def parameters(runs) -> dict:
     return p
 
 
+STEP_PARTS = ("map", "collide_stream", "forces", "dem")  # summary.json step_parts_s (Coupler::timers)
+
+
+def step_shares(summary: dict) -> str:
+    """Share of each part of a coupled step in its timed wall time, e.g. "12 / 50 / 30 / 8 %"."""
+    t = summary.get("step_parts_s")
+    if not isinstance(t, dict):
+        return "–"
+    total = sum(float(t.get(k, 0.0)) for k in STEP_PARTS)
+    return " / ".join(f"{100.0 * float(t.get(k, 0.0)) / total:.0f}" for k in STEP_PARTS) + " %" if total > 0 else "–"
+
+
 def performance_rows(runs) -> list:
     rows = []
     for a in runs:
         s = a.run.summary
         rows.append([_label(a), str(s.get("status")), _f(s.get("time")), _f(s.get("wall_time_s")),
                      str(s.get("steps", "–")), _f(s.get("steps_per_s")), _f(s.get("mlups")),
-                     str(s.get("dem_steps", "–")), _f(de_steps_per_s(s)), _f(s.get("dem_disk_steps_per_s"))])
+                     str(s.get("dem_steps", "–")), _f(de_steps_per_s(s)), _f(s.get("dem_disk_steps_per_s")),
+                     step_shares(s)])
     return rows
 
 
@@ -527,7 +600,7 @@ def result_variants(runs, extra) -> list:
     if extra:
         out.append({"name": "extra runs (N = removed grains)",
                     "rows": [{"N": int(e["removed grains"] or 0), "error": float("nan"), "observed_order": None,
-                              "steps": 0, "wall_time_s": 0.0, "mlups": 0.0, **e} for e in extra]})
+                              "steps": 0, "wall_time_s": 0.0, "mlups": 0.0, **{k: v for k, v in e.items() if not k.startswith("_")}} for e in extra]})
     return out
 
 
@@ -582,8 +655,10 @@ def diagnosis(runs, found) -> list:
                 "than worn from the hole walls."
                 + (f" A bond breaks in tension at an elongation |Cn|/kn = (C/d)/(kn/d) = {m['break_elongation_m']:.2g} m, "
                    f"{m['break_elongation_m'] / a.d_mean:.1e} of a grain diameter: nanometres of relative displacement between "
-                   "neighbours break a bond, and the elastic response of the undamped bonded skeleton to the seepage "
-                   "load (about dP x H per metre of depth, applied at once) is of that order."
+                   "neighbours break a bond, and the elastic response of the "
+                   + ("undamped bonded" if run_damping(a.run) == 0 else f"bonded (local damping {run_damping(a.run):g})")
+                   + " skeleton to the seepage load (about dP x H per metre of depth, applied at once) is of "
+                   "that order (the damping study below compares the sample with and without damping)."
                    if m["break_elongation_m"] else ""))
     for fd in found:
         if not fd.reproduced:
@@ -717,8 +792,11 @@ def build(run_dirs, extra_dirs, mode: str, window: float | None):
         "grain-to-wall bonds (crosses), which hold the sample in the box, and grain-to-grain bonds (dots); "
         "vertical lines: times to Me/M0 = 0.25 and 0.5.")
     if extra:
+        add("study_eroded_fraction.png", fig_study_series(extra),
+            "Studies: eroded mass fraction Me/M0 against time for the main runs and every extra run "
+            "(damping study: the same samples with the DE damping off; onset study: other pressure drops).")
         add("extra_runs.png", fig_extra(extra),
-            "Extra runs: final eroded fraction Me/M0 against the pressure drop and against "
+            "Onset study: final eroded fraction Me/M0 against the pressure drop and against "
             f"tau0 t/(C/d), the initial wall shear force on one grain over its bond strength; dotted: "
             f"the {ONSET_FRACTION:g} level taken as onset of erosion.")
 
@@ -756,20 +834,30 @@ def build(run_dirs, extra_dirs, mode: str, window: float | None):
                 + [[f"fitted k_d, {_label(a)}", _f(a.fit.k_d, ".3g"), _f(-math.log10(a.fit.k_d), ".2f")]
                    for a in runs if a.fit.ok and a.fit.k_d > 0])]
     if extra:
-        keys = list(extra[0].keys())
-        blocks += [("h2", "Extra runs"),
-                   ("p", "Runs passed with --extra-runs (e.g. a sweep in dP locating the onset of "
-                         "erosion), with the main runs (role main) as further points of the study. tau0 = (d_h/2) dP / L (eq. 10) is the initial wall shear stress and "
+        keys = [k for k in extra[0].keys() if not k.startswith("_")]
+        blocks += [("h2", "Studies (extra runs)"),
+                   ("p", "Runs passed with --extra-runs, with the main runs (role main) as further points "
+                         "of each study: the damping study (the same samples and dP with Cundall's local "
+                         "damping off) and, in full mode, the onset study (a sweep in dP for every "
+                         "cohesion). tau0 = (d_h/2) dP / L (eq. 10) is the initial wall shear stress and "
                          "tau0 t/(C/d) the initial shear force on one grain, tau0 d t, over its bond "
                          "strength (C/d) d.")]
+        dt_ = damping_text(extra)
+        if dt_:
+            blocks += [("p", "Damping study:")] + [("p", t) for t in dt_]
         blocks += [("p", t) for t in onset_text(extra)]
         blocks.append(("table", keys, [[_f(e[k]) if isinstance(e[k], float) else str(e[k]) for k in keys]
                                        for e in extra]))
     blocks += [("h2", "Performance (summary.json)"),
                ("table", ["run", "status", "simulated time [s]", "wall time [s]", "LB steps",
                           "LB steps/s", "MLUPS", "DE steps", "DE steps/s (DE steps / wall time)",
-                          "DE disk-steps/s (solver)"],
+                          "DE disk-steps/s (solver)",
+                          "share of a step: mapping / collide-stream / disk links and forces / DEM"],
                 performance_rows(runs)),
+               ("p", "Shares from the solver's timers (summary.json step_parts_s): mapping = disks on the "
+                     "lattice, refill of uncovered nodes and the boundary links; collide-stream = the fluid "
+                     "step with the domain boundaries; disk links and forces = bounce-back on the disk links "
+                     "with the momentum exchange and the two-step force average; DEM = the DE sub-steps."),
                ("h2", "Parameters"),
                ("table", ["name", "value"], [[k, hreport.fmt(v)] for k, v in params.items()]),
                ("h2", "Method")] + [("p", t) for t in method_notes(runs)]

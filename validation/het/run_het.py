@@ -153,6 +153,7 @@ def run_het(lbde, work: Path, sample: dict, C: float, dP: float, T: float, tag: 
     s = json.loads((out / "summary.json").read_text())
     meta["radius_factor"] = s["scene"]["coupling"]["radius_factor"]
     meta["h"] = s["scene"]["domain"]["h"]
+    meta["local_damping"] = s["scene"]["dem"].get("local_damping", 0.0)
     (out / "het_meta.json").write_text(json.dumps(meta, indent=2))
     return out
 

@@ -108,3 +108,30 @@ def test_diagnosis_of_a_run_that_barely_erodes(tmp_path):
     text = " ".join(het_report.diagnosis([a], findings.evaluate([a])))
     assert "Only a small part of the sample eroded" in text and "grains" in text
     assert "Finding (a) is NOT reproduced" in text
+
+
+def test_damping_study_is_compared_run_by_run(tmp_path):
+    """Extra runs of the same cohesions and dP with another local damping: the report compares them
+    per cohesion (eroded fraction, times to 0.25 and 0.5) and draws every run's Me/M0 against time."""
+    runs = [make_fake_run(tmp_path / "main" / f"C{c:g}", cohesion=c, t_end=1.0, fields=False) for c in PAPER_COHESIONS]
+    for p in runs:
+        meta = json.loads((p / "het_meta.json").read_text())
+        meta["local_damping"] = 0.2
+        (p / "het_meta.json").write_text(json.dumps(meta))
+    extra = [make_fake_run(tmp_path / "undamped" / f"C{c:g}", cohesion=c, k_d=400.0, t_end=1.0, fields=False)
+             for c in PAPER_COHESIONS]  # no local_damping in the meta, none in the scene: 0
+    rc = het_report.main(["--runs", *map(str, runs), "--extra-runs", *map(str, extra),
+                          "--reports", str(tmp_path / "reports"), "--mode", "reduced"])
+    assert rc == 0
+    folder = tmp_path / "reports" / "validation" / "het"
+    md = (folder / "report.md").read_text()
+    assert "Damping study:" in md
+    for c in PAPER_COHESIONS:
+        assert f"C/d = {c:g} N/m, dP = 0.2 Pa: damping 0: final Me/M0 = " in md
+    assert md.count("; damping 0.2: final Me/M0 = ") == 3
+    assert (folder / "study_eroded_fraction.png").is_file()
+    assert not (folder / "extra_runs.png").exists()  # no dP sweep among the extra runs
+    data = json.loads((folder / "result.json").read_text())
+    rows = data["variants"][-1]["rows"]
+    assert sorted(r["local damping"] for r in rows) == [0.0] * 3 + [0.2] * 3
+    assert all("_t" not in r for r in rows)

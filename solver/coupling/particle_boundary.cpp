@@ -32,7 +32,9 @@ std::string ParticleBoundary::describe() const {
 
 void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
   auto& out = per_disk_[d];
+  auto& nodes = nodes_[d];
   out.clear();
+  nodes.clear();
   const SolidMap::Box& b = map_.box(d);
   if (b.i0 > b.i1 || b.j0 > b.j1) return;
   const int nx = lat.nx(), ny = lat.ny();
@@ -48,7 +50,9 @@ void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
         // scheme); when that node is solid or off the lattice the link falls back to simple bounce-back.
         const int fi = i - D2Q9::ex[k], fj = j - D2Q9::ey[k];
         const bool second = fi >= 0 && fj >= 0 && fi < nx && fj < ny && !map_.solid(fi, fj);
-        out.push_back({lat.index(i, j), i, j, k, std::int32_t(d), 0.5, false, second});
+        const std::size_t p = lat.index(i, j);
+        if (nodes.empty() || nodes.back() != p) nodes.push_back(p);
+        out.push_back({p, i, j, k, std::int32_t(d), 0.5, false, second, std::uint32_t(nodes.size() - 1)});
       }
     }
 }
@@ -58,6 +62,7 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   const int nx = lat.nx(), ny = lat.ny();
   if (per_disk_.size() != nd) {
     per_disk_.assign(nd, {});
+    nodes_.assign(nd, {});
     for (std::size_t d = 0; d < nd; ++d) scan_disk(lat, d);
   } else {
     affected_.assign(nd, 0);
@@ -73,10 +78,12 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   }
   nlinks_ = 0;
   fallbacks_ = 0;
-  offset_.assign(per_disk_.size() + 1, 0);
-  for (std::size_t d = 0; d < per_disk_.size(); ++d) offset_[d + 1] = offset_[d] + per_disk_[d].size();
-  nlinks_ = offset_.back();
-  rho_.resize(nlinks_);
+  node_offset_.assign(per_disk_.size() + 1, 0);
+  for (std::size_t d = 0; d < per_disk_.size(); ++d) {
+    nlinks_ += per_disk_[d].size();
+    node_offset_[d + 1] = node_offset_[d] + nodes_[d].size();
+  }
+  rho_.resize(node_offset_.back());
   // Visit the disks row by row (box origin j0, then i0, then index): neighbouring disks share
   // cache lines of the populations, so a band of rows stays in cache while its disks' links run.
   // Each disk's sums are its own, over its links in their fixed order: the visiting order and
@@ -144,23 +151,17 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& 
   // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
   // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
   const std::vector<BoundaryLink>& links = per_disk_[d];
-  const std::size_t nl = links.size();
-  double* rho = rho_.data() + offset_[d];
+  const std::vector<std::size_t>& nodes = nodes_[d];
+  const std::size_t nl = links.size(), nn = nodes.size();
+  double* rho = rho_.data() + node_offset_[d];
   // Pass 1: density of each FB node, the sum of its post-collision populations (the links write
   // only populations entering a node, never its post-collision ones, so the sum holds for all its
-  // links). A node's links are consecutive (scan_disk): summed once per node. The loads of one
-  // node do not wait on another's, so the misses of the disk's nodes overlap; pass 2 then finds
-  // the same cache lines near.
-  std::size_t rho_node = std::size_t(-1);
-  double r = 0.0;
-  for (std::size_t l = 0; l < nl; ++l) {
-    const std::size_t p = links[l].p;
-    if (p != rho_node) {
-      r = 0.0;
-      for (int m = 0; m < D2Q9::Q; ++m) r += fn[at.post(m, p)];
-      rho_node = p;
-    }
-    rho[l] = r;
+  // links). No branch and no node waits on another: the sums of the disk's nodes overlap.
+  for (std::size_t u = 0; u < nn; ++u) {
+    const std::size_t p = nodes[u];
+    double r = 0.0;
+    for (int m = 0; m < D2Q9::Q; ++m) r += fn[at.post(m, p)];
+    rho[u] = r;
   }
   // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals.
   const double xc = disks_.x[d], yc = disks_.y[d];
@@ -178,7 +179,7 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& 
     const double eu = D2Q9::ex[k] * ubx + D2Q9::ey[k] * uby;
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
-    const double alpha = 3.0 * D2Q9::w[k] * rho[l];
+    const double alpha = 3.0 * D2Q9::w[k] * rho[L.node];
     const double moving = -2.0 * alpha * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
     double fo;
     if (!L.interpolated) {

@@ -27,6 +27,7 @@ struct BoundaryLink {
   double q;           // wall distance from the FB node along the link, in link lengths: [0, 1]
   bool interpolated;  // bouzidi: this link uses the interpolation (false: simple bounce-back fallback)
   bool second_fluid;  // bouzidi: the second node x_FB - e_k is a fluid node of the lattice
+  std::uint32_t node;  // ordinal of the FB node among the disk's FB nodes (its links are consecutive)
 };
 
 // Where the link from node (i, j) along e_k first meets the circle of disk d: the fraction
@@ -80,8 +81,9 @@ class ParticleBoundary final : public lb::Boundary {
   std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order
   std::vector<std::uint8_t> affected_;               // scratch of rebuild_links
   std::size_t nlinks_ = 0;                           // links of all disks
-  std::vector<std::size_t> offset_;                  // first link of each disk in rho_ (size disks + 1)
-  std::vector<double> rho_;                          // scratch: FB node density of each link
+  std::vector<std::vector<std::size_t>> nodes_;      // FB nodes of each disk (padded index), in link order
+  std::vector<std::size_t> node_offset_;             // first FB node of each disk in rho_ (size disks + 1)
+  std::vector<double> rho_;                          // scratch: density of each disk's FB nodes
   std::vector<std::uint32_t> order_;                 // disks in row order of their boxes (cache reuse)
   std::vector<double> mass_;                         // scratch: link mass per disk
   std::size_t fallbacks_ = 0;

@@ -7,10 +7,13 @@ Modes
            removed. A sink laid over part of the sample forces removals to happen.
   reduced  (ci/report default): the paper's geometry and dP for the three cohesions over
            REDUCED_TIME = 40 s, with the scene's damping (Cundall local damping 0.2, YADE's
-           default), plus the damping study: the same three samples undamped over STUDY_TIME
-           (about 9 minutes for the six runs on 2 cores).
+           default), plus the damping study: the same three samples undamped over STUDY_TIME;
+           then every cohesion that did not erode at the paper's dP (final Me/M0 < 1 %) once more
+           at ONSET_FACTOR x dP over STUDY_TIME, the onset study's point (about 11 minutes).
   full     (ci/report --full): the same over FULL_TIME, the damping study over FULL_TIME / 2,
-           plus the onset study (a sweep in dP for every cohesion).
+           plus the onset study: a sweep in dP (ONSET_DP) for every cohesion. A study run the
+           solver stops as diverged is kept as a point of its study (e.g. dP beyond the lattice's
+           low-Mach range).
 Usage: case.py --lbde PATH --reports DIR --mode smoke|reduced|full --work DIR
 """
 from __future__ import annotations
@@ -32,6 +35,8 @@ STUDY_TIME = 20.0          # s simulated per undamped run of the damping study (
 FULL_TIME = 80.0           # s simulated per run (ci/report --full)
 STUDY_DAMPING = 0.0        # the damping study's runs: Cundall local damping off
 ONSET_DP = (0.1, 0.4, 0.8)  # Pa: the dP sweep of the onset study (plus the paper's 0.2), every cohesion
+ONSET_FACTOR = 2.0         # reduced mode: a cohesion that does not erode at dP is run at 2 dP
+ONSET_FRACTION = 0.01      # "does not erode": final Me/M0 below 1 % (report.py, the same level)
 
 
 def smoke(lbde: str, work: Path) -> int:
@@ -74,6 +79,14 @@ def check_smoke(out: Path, sample: dict, xs: float) -> int:
     return fails
 
 
+def final_fraction(out: Path) -> float:
+    """Me/M0 at the end of a HET run (timeseries.csv, het_meta.json)."""
+    meta = json.loads((out / "het_meta.json").read_text())
+    with open(out / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    return float(rows[-1]["removed_mass"]) / float(meta["M0"]) if rows else 0.0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lbde", required=True)
@@ -95,14 +108,21 @@ def main():
              for C in run_het.COHESIONS]
     # Damping study: the same samples with the DE damping off (every cohesion, the paper's dP).
     calls += [lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp0, T_study, f"C{C:g}_dP{dp0:g}_undamped",
-                                          extra_sets=[f"dem.local_damping={STUDY_DAMPING!r}"], threads=thr)
+                                          extra_sets=[f"dem.local_damping={STUDY_DAMPING!r}"], threads=thr,
+                                          allow_diverged=True)
               for C in run_het.COHESIONS]
     if a.mode == "full":
         calls += [lambda C=C, dp=dp: run_het.run_het(a.lbde, a.work, sample, C, dp, T, f"C{C:g}_dP{dp:g}",
-                                                     threads=thr)
+                                                     threads=thr, allow_diverged=True)
                   for C in run_het.COHESIONS for dp in ONSET_DP]
     outs = run_het.parallel_runs(jobs, calls)
     runs, extra = outs[:len(run_het.COHESIONS)], outs[len(run_het.COHESIONS):]
+    if a.mode == "reduced":  # the onset study's point for each cohesion that did not erode
+        idle = [C for C, out in zip(run_het.COHESIONS, runs) if final_fraction(out) < ONSET_FRACTION]
+        dp1 = ONSET_FACTOR * dp0
+        extra += run_het.parallel_runs(jobs, [
+            lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp1, T_study, f"C{C:g}_dP{dp1:g}", threads=thr,
+                                        allow_diverged=True) for C in idle])
     cmd = [sys.executable, str(HERE / "report.py"), "--runs", *map(str, runs), "--extra-runs", *map(str, extra),
            "--reports", str(a.reports), "--mode", a.mode]
     sys.exit(subprocess.run(cmd).returncode)

@@ -423,8 +423,22 @@ def fig_extra(extra: list):
 
 # ----------------------------------------------------------------------------- tables and text
 
+def _load_study_run(run_dir: Path):
+    """A study run: the whole run, or for a run the solver stopped as diverged (no final particle
+    file) its meta, summary and time series, which hold what a study row needs."""
+    try:
+        return rundata.load_run(run_dir, need_snapshots=False)
+    except rundata.RunDataError:
+        s = json.loads((Path(run_dir) / "summary.json").read_text()) if (Path(run_dir) / "summary.json").is_file() else {}
+        if s.get("status") != "diverged":
+            raise
+        meta = json.loads((Path(run_dir) / "het_meta.json").read_text())
+        ts = rundata.read_csv(Path(run_dir) / "timeseries.csv")
+        return rundata.Run(Path(run_dir), meta, s, ts, None, np.zeros(0), [], [])
+
+
 def extra_row(run_dir: Path) -> dict:
-    r = rundata.load_run(run_dir, need_snapshots=False)
+    r = _load_study_run(run_dir)
     m, s, ts = r.meta, r.summary, r.timeseries
     me = ts["removed_mass"]
     frac = float(me[-1] / float(m["M0"])) if me.size else float("nan")
@@ -434,7 +448,7 @@ def extra_row(run_dir: Path) -> dict:
     return {"run": r.name, "status": s.get("status"), "C/d [N/m]": float(m["cohesion_over_d"]),
             "dP [Pa]": float(m["dP"]), "local damping": float(run_damping(r)),
             "tau0 [Pa]": tau0, "tau0 t/(C/d)": force_ratio(m),
-            "simulated time [s]": float(s.get("time", ts["time"][-1] if ts["time"].size else 0)),
+            "simulated time [s]": float(s.get("time") or (ts["time"][-1] if ts["time"].size else 0)),
             "final Me/M0": frac, "t(Me/M0=0.25) [s]": t25 if t25 is not None else "never",
             "t(Me/M0=0.5) [s]": t50 if t50 is not None else "never",
             "removed grains": _last(ts, "removed_count"), "bonds broken": _last(ts, "bonds_broken"),
@@ -471,7 +485,12 @@ def onset_text(extra: list) -> list:
             out.append(f"{lab}: erosion (final Me/M0 >= {ONSET_FRACTION:g}) starts between "
                        f"dP = {_f(lo['dP [Pa]']) if lo else '–'} Pa (tau0 t/(C/d) = "
                        f"{_f(lo['tau0 t/(C/d)'], '.3g') if lo else '–'}) and dP = {_f(hi['dP [Pa]'])} Pa "
-                       f"(tau0 t/(C/d) = {_f(hi['tau0 t/(C/d)'], '.3g')}) for the simulated durations.")
+                       f"(tau0 t/(C/d) = {_f(hi['tau0 t/(C/d)'], '.3g')}) for the simulated durations."
+                       + (f" The run at dP = {_f(hi['dP [Pa]'])} Pa was stopped by the solver as diverged after "
+                          f"{hi['simulated time [s]']:.3g} s (Me/M0 = {hi['final Me/M0']:.3g} by then): the "
+                          "flow through the widened hole at this dP is beyond what this lattice resolves "
+                          "(the solver's divergence check, summary.json failure)."
+                          if hi["status"] == "diverged" else ""))
         elif yes:
             out.append(f"{lab}: every run of the sweep erodes (lowest dP = {_f(yes[0]['dP [Pa]'])} Pa).")
         else:

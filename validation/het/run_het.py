@@ -36,10 +36,11 @@ DP_PAPER = 0.2                 # Pa (paper section 3)
 SEED = 2011
 
 
-def lbde_run(lbde, scene, out, sets=(), unsets=(), threads=None, progress=None):
+def lbde_run(lbde, scene, out, sets=(), unsets=(), threads=None, progress=None, allow_diverged=False):
     """One `lbde run`; returns its wall time. progress = (label, T simulated, M0): while it runs,
     a line every PROGRESS_EVERY s from its timeseries.csv (simulated time, eroded fraction, LB
-    steps per second, ETA)."""
+    steps per second, ETA). allow_diverged: a run the solver stopped as diverged (exit 3, status
+    "diverged" in summary.json) is kept as a result (a point of a study), not an error."""
     cmd = [lbde, "run", str(scene), "--out", str(out), "--quiet"]
     if threads:
         cmd += ["--threads", str(threads)]
@@ -57,9 +58,20 @@ def lbde_run(lbde, scene, out, sets=(), unsets=(), threads=None, progress=None):
                 except subprocess.TimeoutExpired:
                     print_progress(Path(out), progress, time.time() - t0)
         stdout, stderr = proc.communicate()
-    if proc.returncode != 0:
+    if proc.returncode != 0 and not (allow_diverged and proc.returncode == 3 and run_status(Path(out)) == "diverged"):
         sys.exit(f"run_het.py: lbde failed ({proc.returncode}) on {out}: {stderr.strip()}")
+    if proc.returncode != 0:
+        print(f"[het {Path(out).name}] diverged (kept as a study point): {stderr.strip().splitlines()[-1][:300]}",
+              flush=True)
     return time.time() - t0
+
+
+def run_status(out: Path) -> str | None:
+    """status of a finished run's summary.json (None without one)."""
+    try:
+        return json.loads((out / "summary.json").read_text()).get("status")
+    except (OSError, ValueError):
+        return None
 
 
 PROGRESS_EVERY = 30.0  # s of wall time between progress lines
@@ -141,13 +153,15 @@ def geometry_sets(sample: dict) -> list:
             f"sinks.1.min=[0.0, 0.0]", f"sinks.1.max=[{1.05 * rm!r}, {H!r}]"]
 
 
-def run_het(lbde, work: Path, sample: dict, C: float, dP: float, T: float, tag: str, extra_sets=(), threads=None):
+def run_het(lbde, work: Path, sample: dict, C: float, dP: float, T: float, tag: str, extra_sets=(), threads=None,
+            allow_diverged=False):
     out = work / tag
     l = sample["l"]
     sets = [f"dem.particles_csv={work / 'particles.csv'}", f"dem.cn_over_d={-C!r}", f"dem.cs_over_d={C!r}",
             f"boundary.left.pressure={dP!r}", f"fluid.pressure={dP!r}",
             f"fluid.pressure_gradient=[{-dP / l!r}, 0.0]", f"run.time={T!r}", *geometry_sets(sample), *extra_sets]
-    wall = lbde_run(lbde, HERE / "scene.toml", out, sets, threads=threads, progress=(tag, T, sample["M0"]))
+    wall = lbde_run(lbde, HERE / "scene.toml", out, sets, threads=threads, progress=(tag, T, sample["M0"]),
+                    allow_diverged=allow_diverged)
     meta = dict(sample)
     meta.update({"cohesion_over_d": C, "dP": dP, "T": T, "wall_time_s": wall, "tag": tag})
     s = json.loads((out / "summary.json").read_text())

@@ -135,3 +135,24 @@ def test_damping_study_is_compared_run_by_run(tmp_path):
     rows = data["variants"][-1]["rows"]
     assert sorted(r["local damping"] for r in rows) == [0.0] * 3 + [0.2] * 3
     assert all("_t" not in r for r in rows)
+
+
+def test_a_diverged_study_run_is_a_point_of_its_study(tmp_path):
+    """A dP-sweep run the solver stopped as diverged (no particles_final.csv, status "diverged") is
+    read from its time series and named as diverged in the onset text."""
+    runs = [make_fake_run(tmp_path / "main" / f"C{c:g}", cohesion=c, tau_c=0.02, t_end=1.0, fields=False)
+            for c in PAPER_COHESIONS]  # nothing erodes at dP = 0.2 Pa
+    hot = make_fake_run(tmp_path / "sweep" / "dP1", cohesion=0.25, tau_c=0.02, dP=1.0, t_end=1.0, fields=False)
+    (hot / "particles_final.csv").unlink()
+    s = json.loads((hot / "summary.json").read_text())
+    s["status"] = "diverged"
+    (hot / "summary.json").write_text(json.dumps(s))
+    rc = het_report.main(["--runs", *map(str, runs), "--extra-runs", str(hot),
+                          "--reports", str(tmp_path / "reports"), "--mode", "reduced"])
+    assert rc == 0
+    md = (tmp_path / "reports" / "validation" / "het" / "report.md").read_text()
+    assert "starts between dP = 0.2 Pa" in md and "was stopped by the solver as diverged" in md
+    # a run that fails otherwise is still an error
+    (hot / "summary.json").write_text(json.dumps(dict(s, status="ok")))
+    assert het_report.main(["--runs", *map(str, runs), "--extra-runs", str(hot),
+                            "--reports", str(tmp_path / "r2"), "--mode", "reduced"]) == 2

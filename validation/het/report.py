@@ -310,6 +310,9 @@ def fig_snapshots(a: RunAnalysis):
     return fig
 
 
+NEAR_HOLE = 2.0  # bond failures within this many mean diameters of the initial hole walls count as "at the hole"
+
+
 def read_bond_breaks(run_dir: Path) -> dict | None:
     """bond_breaks.csv of a run (step, time, i, j, wall, shear, x, y; j = -1 for a disk-wall bond)."""
     path = Path(run_dir) / "bond_breaks.csv"
@@ -333,7 +336,14 @@ def bond_mechanism(a) -> dict | None:
     dem = (a.run.summary.get("scene") or {}).get("dem") or {}
     kn_d = dem.get("kn_over_d")
     early = wall & (b["t"] <= (t25 if t25 is not None else np.inf))
+    # Failures near the initial hole walls: within NEAR_HOLE mean diameters of the hole band
+    # |y - H/2| < d_h/2, against that band's share of the sample's height (H - d_h).
+    before = b["t"] <= (t25 if t25 is not None else np.inf)
+    near = np.abs(b["y"] - 0.5 * a.H) < 0.5 * a.d_h + NEAR_HOLE * a.d_mean
     return {"breaks": int(b["t"].size), "wall_breaks": int(wall.sum()), "grain_breaks": int(grain.sum()),
+            "breaks_before_t25": int(before.sum()),
+            "near_hole_share": float(near[before].mean()) if before.any() else None,
+            "near_hole_band_share": min(1.0, 2.0 * NEAR_HOLE * a.d_mean / (a.H - a.d_h)),
             "first_wall_s": first_wall, "t25": t25,
             "wall_before_t25": int(early.sum()),
             "wall_upstream_half_before_t25": int((early & (b["x"] < x_in + 0.5 * L)).sum()),
@@ -664,20 +674,28 @@ def diagnosis(runs, found) -> list:
                 + (" or to reach Me/M0 = 0.5" if a.times_to[0.5] is None else "") + ".")
     for a in runs:
         m = bond_mechanism(a)
-        if m and m["wall_breaks"] and m["t25"] is not None:
+        if m and m["breaks"] and m["t25"] is not None:
+            near, band = m["near_hole_share"], m["near_hole_band_share"]
+            at_hole = near is not None and near > 1.5 * band
             out.append(
                 f"Mechanism, {_label(a)}: of {m['breaks']} bond failures, {m['wall_breaks']} are grain-to-wall "
-                f"bonds; the first wall bond failed at {m['first_wall_s']:.3g} s, and by Me/M0 = 0.25 "
-                f"({m['t25']:.3g} s) {m['wall_before_t25']} wall bonds had failed, {m['wall_upstream_half_before_t25']} "
-                "of them in the upstream half (figure bond_failures.png); 90 % of all failures happened by "
-                f"{m['t90_s']:.3g} s. Where the wall bonds go first, the sample is carried out as a whole rather "
-                "than worn from the hole walls."
+                "bonds" + (f" (the first at {m['first_wall_s']:.3g} s)" if m["first_wall_s"] is not None else "")
+                + f"; before Me/M0 = 0.25 ({m['t25']:.3g} s) {m['breaks_before_t25']} bonds had failed, "
+                f"{m['wall_before_t25']} of them to the walls, and a share {near:.2f} of them lay within "
+                f"{NEAR_HOLE:g} mean diameters of the initial hole walls, a band holding a share {band:.2f} of the "
+                "sample's height (figure bond_failures.png); 90 % of all failures happened by "
+                f"{m['t90_s']:.3g} s. "
+                + ("The failures concentrate at the hole walls, as erosion by the wall shear (eq. 9) supposes."
+                   if at_hole else
+                   "The bonds do not fail preferentially at the hole walls: the sample loosens in its bulk and is "
+                   "carried out, rather than worn from the hole walls by the wall shear stress that eq. 9 relates "
+                   "the rate to; nothing then ties the rate to tau.")
                 + (f" A bond breaks in tension at an elongation |Cn|/kn = (C/d)/(kn/d) = {m['break_elongation_m']:.2g} m, "
-                   f"{m['break_elongation_m'] / a.d_mean:.1e} of a grain diameter: nanometres of relative displacement between "
-                   "neighbours break a bond, and the elastic response of the "
-                   + ("undamped bonded" if run_damping(a.run) == 0 else f"bonded (local damping {run_damping(a.run):g})")
-                   + " skeleton to the seepage load (about dP x H per metre of depth, applied at once) is of "
-                   "that order (the damping study below compares the sample with and without damping)."
+                   f"{m['break_elongation_m'] / a.d_mean:.1e} of a grain diameter: nanometres of relative displacement "
+                   "between neighbours break a bond"
+                   + (", and the elastic response of the undamped bonded skeleton to the seepage load (about dP x H "
+                      "per metre of depth, applied at once) is of that order" if run_damping(a.run) == 0 else "")
+                   + " (the damping study below compares the sample with and without damping)."
                    if m["break_elongation_m"] else ""))
     for fd in found:
         if not fd.reproduced:

@@ -542,6 +542,14 @@ def parameters(runs) -> dict:
             ", ".join(f"{float(erosion.shear_stress(x.d_h, x.dP, x.L)):.4g}" for x in runs),
         "tau0 t / (C/d) (grain shear force / bond strength)": ", ".join(f"{force_ratio(x.run.meta):.3g}" for x in runs),
     }
+    pk = m.get("packing") if isinstance(m.get("packing"), dict) else {}
+    for key, name in (("packing_fraction", "packing fraction of the sample before drilling (pack.py)"),
+                      ("coordination_number", "coordination number before drilling (contacts per disk)"),
+                      ("n", "disks packed"), ("seed", "packing seed"), ("r_mean", "mean radius r_mean [m]"),
+                      ("dispersion", "radius dispersion (radii uniform in r_mean (1 +/- dispersion))"),
+                      ("procedure", "packing procedure")):
+        if key in pk:
+            p[name] = pk[key]
     for k in ("radius_factor", "h"):
         if k in m:
             p[f"meta {k}"] = m[k]

@@ -70,6 +70,8 @@ def test_good_report_text(good_report):
     assert "Wan & Fell" in md and "1e-06 to 0.1" in md
     assert "k_d ± se [s/m]" in md and "tau_c ± se [Pa]" in md
     assert "DE steps/s" in md and "LB steps/s" in md
+    assert "| packing fraction of the sample before drilling (pack.py) | 0.8 |" in md
+    assert "| coordination number before drilling (contacts per disk) | 3.5 |" in md
     page = (folder / "report.html").read_text()
     assert page.count("data:image/png;base64,") == md.count("![Figure")
     assert "http://" not in page and "https://" not in page and "<link" not in page and "<script" not in page

@@ -883,8 +883,9 @@ def build(run_dirs, extra_dirs, mode: str, window: float | None):
         blocks += [("h2", "Studies (extra runs)"),
                    ("p", "Runs passed with --extra-runs, with the main runs (role main) as further points "
                          "of each study: the damping study (the same samples and dP with Cundall's local "
-                         "damping off) and, in full mode, the onset study (a sweep in dP for every "
-                         "cohesion). tau0 = (d_h/2) dP / L (eq. 10) is the initial wall shear stress and "
+                         "damping off) and the onset study (reduced mode: each cohesion that does not "
+                         "erode at the paper's dP once more at twice that dP; full mode: a sweep in dP for "
+                         "every cohesion). tau0 = (d_h/2) dP / L (eq. 10) is the initial wall shear stress and "
                          "tau0 t/(C/d) the initial shear force on one grain, tau0 d t, over its bond "
                          "strength (C/d) d.")]
         dt_ = damping_text(extra)

@@ -80,11 +80,10 @@ def check_smoke(out: Path, sample: dict, xs: float) -> int:
 
 
 def final_fraction(out: Path) -> float:
-    """Me/M0 at the end of a HET run (timeseries.csv, het_meta.json)."""
-    meta = json.loads((out / "het_meta.json").read_text())
-    with open(out / "timeseries.csv") as f:
-        rows = list(csv.DictReader(f))
-    return float(rows[-1]["removed_mass"]) / float(meta["M0"]) if rows else 0.0
+    """Me/M0 at the end of a HET run (the last row of timeseries.csv, M0 from het_meta.json)."""
+    row = run_het.last_row(out / "timeseries.csv")
+    m0 = json.loads((out / "het_meta.json").read_text())["M0"]
+    return float(row["removed_mass"]) / float(m0) if row else 0.0
 
 
 def main():

@@ -433,22 +433,8 @@ def fig_extra(extra: list):
 
 # ----------------------------------------------------------------------------- tables and text
 
-def _load_study_run(run_dir: Path):
-    """A study run: the whole run, or for a run the solver stopped as diverged (no final particle
-    file) its meta, summary and time series, which hold what a study row needs."""
-    try:
-        return rundata.load_run(run_dir, need_snapshots=False)
-    except rundata.RunDataError:
-        s = json.loads((Path(run_dir) / "summary.json").read_text()) if (Path(run_dir) / "summary.json").is_file() else {}
-        if s.get("status") != "diverged":
-            raise
-        meta = json.loads((Path(run_dir) / "het_meta.json").read_text())
-        ts = rundata.read_csv(Path(run_dir) / "timeseries.csv")
-        return rundata.Run(Path(run_dir), meta, s, ts, None, np.zeros(0), [], [])
-
-
 def extra_row(run_dir: Path) -> dict:
-    r = _load_study_run(run_dir)
+    r = rundata.load_run(run_dir, need_snapshots=False, allow_diverged=True)  # diverged runs: study points
     m, s, ts = r.meta, r.summary, r.timeseries
     me = ts["removed_mass"]
     frac = float(me[-1] / float(m["M0"])) if me.size else float("nan")

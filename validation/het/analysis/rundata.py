@@ -112,8 +112,10 @@ def _snapshots(ps: dict, radius_by_id: np.ndarray) -> list:
     return out
 
 
-def load_run(path, need_snapshots: bool = True) -> Run:
-    """Read every file of a run directory the HET analysis uses; RunDataError names what is missing."""
+def load_run(path, need_snapshots: bool = True, allow_diverged: bool = False) -> Run:
+    """Read every file of a run directory the HET analysis uses; RunDataError names what is missing.
+    allow_diverged: a run the solver stopped as diverged (summary status "diverged") has no final
+    particle file; it is read without one (empty radius_by_id, no snapshots)."""
     path = Path(path)
     if not path.is_dir():
         raise RunDataError(f"{path}: not a directory")
@@ -128,6 +130,8 @@ def load_run(path, need_snapshots: bool = True) -> Run:
     ts = read_csv(path / "timeseries.csv")
     _need(ts, ("step", "time", "removed_mass"), path / "timeseries.csv")
     removed = read_csv(path / "removed.csv") if (path / "removed.csv").is_file() else None
+    if allow_diverged and summary.get("status") == "diverged" and not (path / "particles_final.csv").is_file():
+        return Run(path, meta, summary, ts, removed, np.zeros(0), [], [])
     final = read_csv(path / "particles_final.csv")
     _need(final, ("id", "radius"), path / "particles_final.csv")
     ids = final["id"].astype(np.int64)

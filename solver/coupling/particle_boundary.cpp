@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <omp.h>
+
 namespace lbde::coupling {
 
 using lb::D2Q9;
@@ -33,13 +35,16 @@ std::string ParticleBoundary::describe() const {
 void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
   auto& out = per_disk_[d];
   auto& nodes = nodes_[d];
+  auto& segs = segments_[d];
   out.clear();
   nodes.clear();
+  segs.clear();
   const SolidMap::Box& b = map_.box(d);
   if (b.i0 > b.i1 || b.j0 > b.j1) return;
   const int nx = lat.nx(), ny = lat.ny();
   // FB nodes lie within one node of the disk's box.
-  for (int j = std::max(0, b.j0 - 1); j <= std::min(ny - 1, b.j1 + 1); ++j)
+  for (int j = std::max(0, b.j0 - 1); j <= std::min(ny - 1, b.j1 + 1); ++j) {
+    const auto l0 = std::uint32_t(out.size()), n0 = std::uint32_t(nodes.size());
     for (int i = std::max(0, b.i0 - 1); i <= std::min(nx - 1, b.i1 + 1); ++i) {
       if (map_.solid(i, j)) continue;
       for (int k = 1; k < D2Q9::Q; ++k) {
@@ -55,6 +60,8 @@ void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
         out.push_back({p, i, j, k, std::int32_t(d), 0.5, false, second, std::uint32_t(nodes.size() - 1)});
       }
     }
+    if (out.size() > l0) segs.push_back({j, l0, std::uint32_t(out.size()), n0, std::uint32_t(nodes.size())});
+  }
 }
 
 void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<NodeChange>& changes) {
@@ -63,6 +70,7 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   if (per_disk_.size() != nd) {
     per_disk_.assign(nd, {});
     nodes_.assign(nd, {});
+    segments_.assign(nd, {});
     for (std::size_t d = 0; d < nd; ++d) scan_disk(lat, d);
   } else {
     affected_.assign(nd, 0);
@@ -79,21 +87,27 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   nlinks_ = 0;
   fallbacks_ = 0;
   node_offset_.assign(per_disk_.size() + 1, 0);
+  link_offset_.assign(per_disk_.size() + 1, 0);
   for (std::size_t d = 0; d < per_disk_.size(); ++d) {
     nlinks_ += per_disk_[d].size();
     node_offset_[d + 1] = node_offset_[d] + nodes_[d].size();
+    link_offset_[d + 1] = link_offset_[d] + per_disk_[d].size();
   }
   rho_.resize(node_offset_.back());
-  // Visit the disks row by row (box origin j0, then i0, then index): neighbouring disks share
-  // cache lines of the populations, so a band of rows stays in cache while its disks' links run.
-  // Each disk's sums are its own, over its links in their fixed order: the visiting order and
-  // the threads change no bit.
-  order_.resize(per_disk_.size());
-  for (std::size_t d = 0; d < order_.size(); ++d) order_[d] = std::uint32_t(d);
-  std::sort(order_.begin(), order_.end(), [this](std::uint32_t a, std::uint32_t b) {
-    const SolidMap::Box &ba = map_.box(a), &bb = map_.box(b);
-    return ba.j0 != bb.j0 ? ba.j0 < bb.j0 : ba.i0 != bb.i0 ? ba.i0 < bb.i0 : a < b;
-  });
+  link_f_.resize(nlinks_);
+  link_t_.resize(nlinks_);
+  link_m_.resize(nlinks_);
+  // The segments by FB row (a counting sort; within a row in disk order), for the row-by-row
+  // passes: a row's links then read and write only populations of the rows around it.
+  row_start_.assign(std::size_t(ny) + 2, 0);
+  for (const auto& segs : segments_)
+    for (const RowSegment& g : segs) ++row_start_[std::size_t(g.j) + 2];
+  for (std::size_t j = 2; j < row_start_.size(); ++j) row_start_[j] += row_start_[j - 1];
+  row_segments_.resize(row_start_.back());
+  for (std::size_t d = 0; d < segments_.size(); ++d)
+    for (std::size_t g = 0; g < segments_[d].size(); ++g)
+      row_segments_[row_start_[std::size_t(segments_[d][g].j) + 1]++] = {std::uint32_t(d), std::uint32_t(g)};
+  row_start_.pop_back();  // now row j's segments start at row_start_[j]
   if (scheme_ != BounceBack::bouzidi) return;
   for (auto& v : per_disk_)
     for (BoundaryLink& L : v) {
@@ -114,60 +128,105 @@ std::vector<BoundaryLink> ParticleBoundary::links() const {
 }
 
 void ParticleBoundary::apply(const lb::Lattice& lat, double* fn, double, double) {
-  exchange(fn, lb::StreamedLayout{lat.padded_size(), lat});
+  exchange(lat, fn, lb::StreamedLayout{lat.padded_size(), lat});
 }
 
 void ParticleBoundary::fill_ghosts(const lb::Lattice& lat, double* f, double, double) {
-  exchange(f, lb::SwappedLayout{lat.padded_size(), lat});
+  exchange(lat, f, lb::SwappedLayout{lat.padded_size(), lat});
 }
 
-template <class Layout>
-void ParticleBoundary::exchange(double* fn, const Layout& at) {
+void ParticleBoundary::apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) {
+  const bool timed = omp_get_thread_num() == 0;
+  const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  if (swapped)
+    exchange_rows(f, lb::SwappedLayout{lat.padded_size(), lat}, j0, j1);
+  else
+    exchange_rows(f, lb::StreamedLayout{lat.padded_size(), lat}, j0, j1);
+  if (timed) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void ParticleBoundary::finish_rows(const lb::Lattice&, double*, bool) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t nd = disks_.size();
-  fx_.assign(nd, 0.0);
-  fy_.assign(nd, 0.0);
-  tq_.assign(nd, 0.0);
-  mass_.assign(nd, 0.0);
-  // Links are grouped by disk and a disk's links run on one thread in a fixed order, so every sum
-  // is the same whatever the thread count. No link writes what another reads: each writes the
-  // population entering its FB node from its solid node, and links read FB nodes' post-collision
-  // populations and populations entering from fluid nodes.
-  const long ndisks = long(std::min(per_disk_.size(), nd));
-  const bool threaded = nlinks_ >= kMinLinksForThreads;
-#pragma omp parallel for schedule(static) if (threaded)
-  for (long n = 0; n < long(order_.size()); ++n) {
-    const std::size_t d = order_[std::size_t(n)];
-    if (long(d) < ndisks) mass_[d] = exchange_disk(d, fn, at);
-  }
-  double mass = 0.0;
-  for (std::size_t d = 0; d < nd; ++d) mass += mass_[d];  // disk order: deterministic
-  link_mass_ = mass;
+  sum_disks();
   apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 template <class Layout>
-double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& at) {
+void ParticleBoundary::exchange(const lb::Lattice& lat, double* fn, const Layout& at) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // No link writes what another reads (each writes the population entering its FB node from its
+  // solid node; links read FB nodes' post-collision populations and populations entering from
+  // fluid nodes), and each link's terms have their own place: rows in any order, on any thread.
+  const bool threaded = nlinks_ >= kMinLinksForThreads;
+#pragma omp parallel for schedule(static) if (threaded)
+  for (int j = 0; j < lat.ny(); ++j) exchange_rows(fn, at, j, j + 1);
+  sum_disks();
+  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class Layout>
+void ParticleBoundary::exchange_rows(double* f, const Layout& at, int j0, int j1) {
+  if (row_start_.empty()) return;  // no links found yet
+  const std::size_t nd = std::min(per_disk_.size(), disks_.size());
+  const std::size_t rows = row_start_.size() - 1;
+  for (std::size_t j = std::size_t(j0); j < std::size_t(j1) && j < rows; ++j)
+    for (std::size_t s = row_start_[j]; s < row_start_[j + 1]; ++s) {
+      const auto [d, g] = row_segments_[s];
+      if (d < nd) exchange_segment(d, segments_[d][g], f, at);
+    }
+}
+
+void ParticleBoundary::sum_disks() {
+  // Each disk's sums over its links in their fixed order (box scan order), whatever the order in
+  // which rows ran and the thread count: the same bits. Mass: over disks in disk order.
+  const std::size_t nd = disks_.size();
+  fx_.assign(nd, 0.0);
+  fy_.assign(nd, 0.0);
+  tq_.assign(nd, 0.0);
+  double mass = 0.0;
+  for (std::size_t d = 0; d < std::min(per_disk_.size(), nd); ++d) {
+    const std::vector<BoundaryLink>& links = per_disk_[d];
+    const double* lf = link_f_.data() + link_offset_[d];
+    const double* lt = link_t_.data() + link_offset_[d];
+    const double* lm = link_m_.data() + link_offset_[d];
+    double sfx = 0.0, sfy = 0.0, stq = 0.0, m = 0.0;
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      sfx += lf[l] * D2Q9::ex[links[l].k];
+      sfy += lf[l] * D2Q9::ey[links[l].k];
+      stq += lt[l];
+      m += lm[l];
+    }
+    fx_[d] = sfx;
+    fy_[d] = sfy;
+    tq_[d] = stq;
+    mass += m;
+  }
+  link_mass_ = mass;
+}
+
+template <class Layout>
+void ParticleBoundary::exchange_segment(std::size_t d, const RowSegment& s, double* fn, const Layout& at) {
   // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
   // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
-  const std::vector<BoundaryLink>& links = per_disk_[d];
-  const std::vector<std::size_t>& nodes = nodes_[d];
-  const std::size_t nl = links.size(), nn = nodes.size();
+  const BoundaryLink* links = per_disk_[d].data();
+  const std::size_t* nodes = nodes_[d].data();
   double* rho = rho_.data() + node_offset_[d];
   // Pass 1: density of each FB node, the sum of its post-collision populations (the links write
   // only populations entering a node, never its post-collision ones, so the sum holds for all its
-  // links). No branch and no node waits on another: the sums of the disk's nodes overlap.
-  for (std::size_t u = 0; u < nn; ++u) {
+  // links). No branch and no node waits on another: the sums of the nodes overlap.
+  for (std::size_t u = s.n0; u < s.n1; ++u) {
     const std::size_t p = nodes[u];
     double r = 0.0;
     for (int m = 0; m < D2Q9::Q; ++m) r += fn[at.post(m, p)];
     rho[u] = r;
   }
-  // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals.
+  // Pass 2: bounce-back and momentum exchange per link; each link's terms to its own place.
   const double xc = disks_.x[d], yc = disks_.y[d];
   const double vx = disks_.vx[d], vy = disks_.vy[d], om = disks_.omega[d];
-  double mass = 0.0, sfx = 0.0, sfy = 0.0, stq = 0.0;
-  for (std::size_t l = 0; l < nl; ++l) {
+  double* lf = link_f_.data() + link_offset_[d];
+  double* lt = link_t_.data() + link_offset_[d];
+  double* lm = link_m_.data() + link_offset_[d];
+  for (std::size_t l = s.l0; l < s.l1; ++l) {
     const BoundaryLink& L = links[l];
     const int k = L.k, o = D2Q9::opp[k];
     // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
@@ -196,20 +255,15 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn, const Layout& 
       fo = (fk + (2.0 * q - 1.0) * fn[at.post(o, L.p)] + moving) / (2.0 * q);
     }
     fn[at.entering(o, L.p)] = fo;  // f_o(x_FB, t + dt), the population entering x_FB from the wall
-    mass += fo - fk;               // f_k left the fluid into the SB node, f_o entered it
+    lm[l] = fo - fk;               // f_k left the fluid into the SB node, f_o entered it
     // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et
     // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).
     const double f = fk + fo;
     const double Fx = f * D2Q9::ex[k], Fy = f * D2Q9::ey[k];
-    sfx += Fx;
-    sfy += Fy;
+    lf[l] = f;
     // T_sigma = r_c x F_sigma, r_c from the centre to the wall point of the link   (paper eq. 8)
-    stq += rx * Fy - ry * Fx;
+    lt[l] = rx * Fy - ry * Fx;
   }
-  fx_[d] = sfx;
-  fy_[d] = sfy;
-  tq_[d] = stq;
-  return mass;
 }
 
 }  // namespace lbde::coupling

@@ -49,6 +49,11 @@ class ParticleBoundary final : public lb::Boundary {
   // The same links, forces and torques for the in-place (AA) fluid after its even sweep.
   void fill_ghosts(const lb::Lattice& lat, double* f, double gx, double gy) override;
   bool in_place_ready() const override { return true; }
+  // Row-fused form (the in-place fluid's sweep hands over each row): the links whose FB node lies
+  // in rows [j0, j1); finish_rows() then forms each disk's sums. Same bits as apply()/fill_ghosts().
+  bool fuses_rows() const override { return true; }
+  void apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) override;
+  void finish_rows(const lb::Lattice& lat, double* f, bool swapped) override;
   lb::BoundaryStage stage() const override { return lb::BoundaryStage::Wall; }
   std::string describe() const override;
 
@@ -65,27 +70,44 @@ class ParticleBoundary final : public lb::Boundary {
   // Fluid mass the links added in the last step, sum of (f_o(t + dt) - f_k(t+)): zero for simple
   // bounce-back on disks at rest; moving walls and the interpolation exchange a little mass.
   double link_mass() const { return link_mass_; }
-  // Wall-clock seconds spent in apply() since construction (the coupler's "forces" share).
+  // Wall-clock seconds spent on the links since construction (the coupler's "forces" share): all
+  // of apply()/fill_ghosts(); in the row-fused form, the time the first thread spends in
+  // apply_rows() and finish_rows() (its share of the links, which run inside the sweep).
   double apply_seconds() const { return apply_s_; }
 
  private:
+  // The links of one disk in one row: links [l0, l1) and FB nodes [n0, n1) of the disk's lists.
+  struct RowSegment {
+    int j;
+    std::uint32_t l0, l1, n0, n1;
+  };
+  // Whole-lattice form: every row, then the sums.
   template <class Layout>
-  void exchange(double* f, const Layout& at);
-  // The links of disk d; returns the fluid mass they added.
+  void exchange(const lb::Lattice& lat, double* f, const Layout& at);
+  // The links of rows [j0, j1): bounce-back, and each link's momentum and mass into out_.
   template <class Layout>
-  double exchange_disk(std::size_t d, double* f, const Layout& at);
+  void exchange_rows(double* f, const Layout& at, int j0, int j1);
+  template <class Layout>
+  void exchange_segment(std::size_t d, const RowSegment& s, double* f, const Layout& at);
+  // Each disk's force, torque and mass from its links' terms, in its link order.
+  void sum_disks();
   const SolidMap& map_;
   const DiskGeometry& disks_;
   BounceBack scheme_;
   void scan_disk(const lb::Lattice& lat, std::size_t d);
-  std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order
+  std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order (j, i, k)
+  std::vector<std::vector<RowSegment>> segments_;    // each disk's links split by FB row
   std::vector<std::uint8_t> affected_;               // scratch of rebuild_links
   std::size_t nlinks_ = 0;                           // links of all disks
   std::vector<std::vector<std::size_t>> nodes_;      // FB nodes of each disk (padded index), in link order
   std::vector<std::size_t> node_offset_;             // first FB node of each disk in rho_ (size disks + 1)
+  std::vector<std::size_t> link_offset_;             // first link of each disk in the link terms (size disks + 1)
   std::vector<double> rho_;                          // scratch: density of each disk's FB nodes
-  std::vector<std::uint32_t> order_;                 // disks in row order of their boxes (cache reuse)
-  std::vector<double> mass_;                         // scratch: link mass per disk
+  // Segments of each row (disk, segment), rows in order: row j's are [row_start_[j], row_start_[j + 1]).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> row_segments_;
+  std::vector<std::size_t> row_start_;
+  // Per link (at link_offset_[d] + l): f_k + f_o, its torque r x F and its mass f_o - f_k.
+  std::vector<double> link_f_, link_t_, link_m_;
   std::size_t fallbacks_ = 0;
   std::vector<double> fx_, fy_, tq_;
   double link_mass_ = 0;

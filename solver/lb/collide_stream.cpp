@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <omp.h>
 #include <unistd.h>
 
 #if defined(__SSE2__)
@@ -231,9 +232,10 @@ class CollideStreamSweep final : public CollideStream {
     return 2 * Q * lat.padded_size() * sizeof(double) > streaming_threshold_bytes();
   }
 
-  void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const override {
+  void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy,
+                    const RowHook* rows) const override {
     const bool forced = !(gx == 0.0 && gy == 0.0);
-    forced ? sweep_in_place<true>(lat, f, odd, gx, gy) : sweep_in_place<false>(lat, f, odd, 0.0, 0.0);
+    forced ? sweep_in_place<true>(lat, f, odd, gx, gy, rows) : sweep_in_place<false>(lat, f, odd, 0.0, 0.0, rows);
   }
 
   void run(const Lattice& lat, const double* f, double* fn, double gx, double gy) const override {
@@ -258,9 +260,13 @@ class CollideStreamSweep final : public CollideStream {
   }
 
   // The row loop over all rows, threaded on large lattices; pointers(r, src, dst) gives row r's
-  // nine source and nine target runs (r = padded index of the row's first node).
+  // nine source and nine target runs (r = padded index of the row's first node). Each thread sweeps
+  // one contiguous block of rows; `rows` (in-place sweeps) is handed each row one row behind the
+  // sweep, where its neighbour rows are done, and the rows next to another thread's block after all
+  // threads have swept.
   template <bool Forced, bool Streaming, class Pointers>
-  void sweep_rows(const Lattice& lat, double gx, double gy, const Pointers& pointers) const {
+  void sweep_rows(const Lattice& lat, double gx, double gy, const Pointers& pointers,
+                  const RowHook* rows = nullptr) const {
     const RowFn<Collision, Forced, Streaming> row = row_fn<Forced, Streaming>();
     const int nx = lat.nx(), ny = lat.ny();
     // Threads only pay on lattices well beyond the cache-resident size.
@@ -268,14 +274,24 @@ class CollideStreamSweep final : public CollideStream {
 #pragma omp parallel if (threaded)
     {
       RowBuffer buf;  // used by the streaming-store row loop only
-#pragma omp for schedule(static)
-      for (int j = 0; j < ny; ++j) {
+      const long nt = omp_get_num_threads(), t = omp_get_thread_num();
+      const int c0 = int(ny * t / nt), c1 = int(ny * (t + 1) / nt);  // this thread's block [c0, c1)
+      // Rows of the block whose neighbour rows are all in the block (or off the lattice).
+      const int lo = c0 == 0 ? 0 : c0 + 1, hi = c1 == ny ? ny : c1 - 1;
+      for (int j = c0; j < c1; ++j) {
         const double* src[Q];
         double* dst[Q];
         pointers(lat.index(0, j), src, dst);
         row(c_, src, dst, nx, gx, gy, buf);
+        if (rows && j - 1 >= lo && j - 1 < hi) (*rows)(j - 1, j);
       }
       if constexpr (Streaming) store_fence();
+      if (rows) {
+        if (hi == ny && ny - 1 >= lo && c1 > c0) (*rows)(ny - 1, ny);
+#pragma omp barrier
+        for (int r = c0; r < c1; ++r)
+          if (r < lo || r >= hi) (*rows)(r, r + 1);
+      }
     }
   }
 
@@ -296,7 +312,7 @@ class CollideStreamSweep final : public CollideStream {
   // x + e_k (paper eq. 5): the natural post-stream layout again. Ordinary stores: every line written
   // was just read, so nothing is read for ownership (144 B per node).
   template <bool Forced>
-  void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const {
+  void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy, const RowHook* rows) const {
     // Even: read the natural layout, write the swapped one; odd: read the swapped layout, write
     // the natural one (the places a push sweep writes).
     const StreamedLayout streamed{lat.padded_size(), lat};
@@ -306,7 +322,7 @@ class CollideStreamSweep final : public CollideStream {
         src[k] = f + (odd ? swapped.entering(k, r) : streamed.entering(k, r));
         dst[k] = f + (odd ? streamed.post(k, r) : swapped.post(k, r));
       }
-    });
+    }, rows);
   }
 
   Collision c_;

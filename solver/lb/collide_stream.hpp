@@ -8,6 +8,7 @@
 // (non-temporal) stores write whole cache lines without reading them. Streaming pays only when the
 // two population copies do not fit in the caches; StoreMode::automatic decides from their size.
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -42,7 +43,12 @@ class CollideStream {
   // collides and writes f*_k to slot k of x + e_k (halo cells included), which is the layout run()
   // leaves. The halo must hold, before an odd sweep, the swapped values its edge nodes read
   // (Boundary::fill_ghosts). Same arithmetic as run(): the same bits after every odd sweep.
-  virtual void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy) const = 0;
+  // `rows` (optional): work fused into the sweep, called with the rows [j0, j1) once every row
+  // from j0 - 1 to j1 (those on the lattice) has been swept, each row exactly once, from several
+  // threads at a time on disjoint rows (Boundary::apply_rows: the rows are still in cache).
+  using RowHook = std::function<void(int j0, int j1)>;
+  virtual void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy,
+                            const RowHook* rows = nullptr) const = 0;
   virtual std::string name() const = 0;
   // Whether run() on this lattice uses streaming stores.
   virtual bool streaming(const Lattice& lat) const = 0;

@@ -76,18 +76,35 @@ void Fluid::step() {
     sweep_->run(lat_, pop_.cur_base(), pop_.next_base(), gx_, gy_);
     for (const auto& b : boundaries_) b->apply(lat_, pop_.next_base(), gx_, gy_);
     pop_.swap();
-  } else if (!swapped_) {
-    // AA even step: collide in place; then the halo ghosts, so that the odd sweep (and any reader
-    // of the post-stream state meanwhile) finds every population entering an edge node.
-    sweep_->run_in_place(lat_, pop_.cur_base(), false, gx_, gy_);
-    for (const auto& b : boundaries_) b->fill_ghosts(lat_, pop_.cur_base(), gx_, gy_);
-    swapped_ = true;
   } else {
-    sweep_->run_in_place(lat_, pop_.cur_base(), true, gx_, gy_);
-    for (const auto& b : boundaries_) b->apply(lat_, pop_.cur_base(), gx_, gy_);
-    swapped_ = false;
+    // AA even step (!swapped_): collide in place; then the halo ghosts, so that the odd sweep (and
+    // any reader of the post-stream state meanwhile) finds every population entering an edge node.
+    // Odd step: the sweep back to the natural layout, then the boundaries as after a push sweep.
+    step_in_place(!swapped_);
+    swapped_ = !swapped_;
   }
   ++steps_;
+}
+
+void Fluid::step_in_place(bool even) {
+  double* f = pop_.cur_base();
+  // Operators with a row-fused form run inside the sweep, row by row behind it (Boundary::
+  // apply_rows): the same arithmetic on the same values as after the sweep, with the rows in cache.
+  std::vector<Boundary*> fused;
+  for (const auto& b : boundaries_)
+    if (row_fusion_ && b->fuses_rows()) fused.push_back(b.get());
+  const CollideStream::RowHook rows = [&](int j0, int j1) {
+    for (Boundary* b : fused) b->apply_rows(lat_, f, even, j0, j1);
+  };
+  sweep_->run_in_place(lat_, f, !even, gx_, gy_, fused.empty() ? nullptr : &rows);
+  for (const auto& b : boundaries_) {
+    if (row_fusion_ && b->fuses_rows())
+      b->finish_rows(lat_, f, even);
+    else if (even)
+      b->fill_ghosts(lat_, f, gx_, gy_);
+    else
+      b->apply(lat_, f, gx_, gy_);
+  }
 }
 
 void Fluid::unswap() {

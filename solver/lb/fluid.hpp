@@ -53,6 +53,10 @@ class Fluid {
   double gy() const { return gy_; }
   const CollideStream& sweep() const { return *sweep_; }
   const std::vector<std::unique_ptr<Boundary>>& boundaries() const { return boundaries_; }
+  // In place: whether boundaries with a row-fused form (Boundary::fuses_rows) run inside the sweep
+  // (default) or after it like the others; the same bits either way (a switch for benchmarks).
+  void set_row_fusion(bool on) { row_fusion_ = on; }
+  bool row_fusion() const { return row_fusion_; }
   // Whether the fluid streams in place (AA pattern), and a name for reports.
   bool in_place() const { return in_place_; }
   std::string storage_name() const { return in_place_ ? "in-place (AA pattern)" : "two lattices (push)"; }
@@ -81,6 +85,7 @@ class Fluid {
   Populations pop_;
   std::unique_ptr<CollideStream> sweep_;
   std::vector<std::unique_ptr<Boundary>> boundaries_;
+  bool row_fusion_ = true;
   // Index of the post-stream population k of padded node p in the current array.
   std::size_t slot(int k, std::size_t p) const {
     return swapped_ ? SwappedLayout{lat_.padded_size(), lat_}.entering(k, p)
@@ -88,6 +93,8 @@ class Fluid {
   }
   // Brings a swapped in-place state back to the natural layout (when leaving the AA pattern).
   void unswap();
+  // One in-place (AA) sweep, even or odd, with the boundaries: the row-fused ones inside the sweep.
+  void step_in_place(bool even);
 
   double gx_, gy_;
   long steps_ = 0;

@@ -238,45 +238,37 @@ StepSplit SplitStepper::step() {
   StepSplit r;
   lb::Fluid& f = *s_.fluid;
   const lb::Lattice& lat = f.lattice();
+  const auto links_s = [&] { return s_.coupler ? s_.coupler->particle_boundary().apply_seconds() : 0.0; };
   const auto t0 = Clock::now();
   if (s_.coupler) s_.coupler->map();
   const auto t1 = Clock::now();
-  // The fluid's own scheme on the shadow: in place (AA, even and odd sweeps alternating, with the
-  // boundaries' ghost fill after an even sweep) or the two-lattice push sweep.
-  const bool odd = shadow_odd_;
-  if (f.in_place())
-    f.sweep().run_in_place(lat, shadow_.cur_base(), odd, f.gx(), f.gy());
-  else
-    f.sweep().run(lat, shadow_.cur_base(), shadow_.next_base(), f.gx(), f.gy());
+  const double l0 = links_s();
+  f.step();
   const auto t2 = Clock::now();
+  r.links = links_s() - l0;
+  if (s_.coupler) hand_over_forces();
+  const auto t3 = Clock::now();
+  if (s_.coupler)
+    s_.engine->run(s_.coupler->options().substeps, s_.coupler->dt_dem(), s_.coupler->options().force_dt);
+  const auto t4 = Clock::now();
   r.mapping = seconds(t0, t1);
-  r.collide_stream = seconds(t1, t2);
+  r.fluid_step = seconds(t1, t2);
+  r.forces = seconds(t2, t3);
+  r.dem = seconds(t3, t4);
+  // The domain boundaries alone, on the shadow (their cost does not depend on the values), in the
+  // scheme's alternation: after an even AA sweep the ghost fill, else apply().
   double* target = f.in_place() ? shadow_.cur_base() : shadow_.next_base();
   for (const auto& b : f.boundaries()) {
-    const bool link = dynamic_cast<const coupling::ParticleBoundary*>(b.get()) != nullptr;
+    if (dynamic_cast<const coupling::ParticleBoundary*>(b.get()) != nullptr) continue;
     const auto a = Clock::now();
-    if (f.in_place() && !odd)
+    if (f.in_place() && !shadow_odd_)
       b->fill_ghosts(lat, target, f.gx(), f.gy());
     else
       b->apply(lat, target, f.gx(), f.gy());
-    (link ? r.links : r.boundaries) += seconds(a, Clock::now());
+    r.boundaries += seconds(a, Clock::now());
   }
-  if (f.in_place())
-    shadow_odd_ = !shadow_odd_;
-  else
-    shadow_.swap();
-  const auto t3 = Clock::now();
-  f.step();
-  const auto t4 = Clock::now();
-  r.fluid_step = seconds(t3, t4);
-  if (s_.coupler) {
-    hand_over_forces();
-    const auto t5 = Clock::now();
-    s_.engine->run(s_.coupler->options().substeps, s_.coupler->dt_dem(), s_.coupler->options().force_dt);
-    const auto t6 = Clock::now();
-    r.forces = seconds(t4, t5);
-    r.dem = seconds(t5, t6);
-  }
+  shadow_odd_ = !shadow_odd_;
+  r.collide_stream = std::max(0.0, r.fluid_step - r.links - r.boundaries);
   return r;
 }
 

@@ -1,8 +1,12 @@
 #include "coupling/particle_boundary.hpp"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <omp.h>
 
@@ -12,6 +16,13 @@ using lb::D2Q9;
 
 namespace {
 constexpr std::size_t kMinLinksForThreads = 4096;  // below, a thread team costs more than it saves
+// e_k and 3 w_k as doubles (D2Q9), for the link loop.
+constexpr std::array<double, D2Q9::Q> kEx{0, 1, 0, -1, 0, 1, -1, -1, 1};
+constexpr std::array<double, D2Q9::Q> kEy{0, 0, 1, 0, -1, 1, 1, -1, -1};
+constexpr std::array<double, D2Q9::Q> k3w{3.0 * D2Q9::w[0], 3.0 * D2Q9::w[1], 3.0 * D2Q9::w[2],
+                                          3.0 * D2Q9::w[3], 3.0 * D2Q9::w[4], 3.0 * D2Q9::w[5],
+                                          3.0 * D2Q9::w[6], 3.0 * D2Q9::w[7], 3.0 * D2Q9::w[8]};
+static_assert(kEx[5] == D2Q9::ex[5] && kEy[8] == D2Q9::ey[8] && kEx[6] == D2Q9::ex[6] && kEy[4] == D2Q9::ey[4]);
 }  // namespace
 
 double link_wall_fraction(const DiskGeometry& g, std::size_t d, int i, int j, int k) {
@@ -35,16 +46,16 @@ std::string ParticleBoundary::describe() const {
 void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
   auto& out = per_disk_[d];
   auto& nodes = nodes_[d];
-  auto& segs = segments_[d];
+  auto& hot = hot_[d];
   out.clear();
   nodes.clear();
-  segs.clear();
+  hot.clear();
+  q_[d].clear();
   const SolidMap::Box& b = map_.box(d);
   if (b.i0 > b.i1 || b.j0 > b.j1) return;
   const int nx = lat.nx(), ny = lat.ny();
   // FB nodes lie within one node of the disk's box.
-  for (int j = std::max(0, b.j0 - 1); j <= std::min(ny - 1, b.j1 + 1); ++j) {
-    const auto l0 = std::uint32_t(out.size()), n0 = std::uint32_t(nodes.size());
+  for (int j = std::max(0, b.j0 - 1); j <= std::min(ny - 1, b.j1 + 1); ++j)
     for (int i = std::max(0, b.i0 - 1); i <= std::min(nx - 1, b.i1 + 1); ++i) {
       if (map_.solid(i, j)) continue;
       for (int k = 1; k < D2Q9::Q; ++k) {
@@ -58,19 +69,26 @@ void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
         const std::size_t p = lat.index(i, j);
         if (nodes.empty() || nodes.back() != p) nodes.push_back(p);
         out.push_back({p, i, j, k, std::int32_t(d), 0.5, false, second, std::uint32_t(nodes.size() - 1)});
+        const std::size_t n = lat.padded_size();
+        const std::size_t a = std::size_t(D2Q9::opp[k]) * n + p, b = std::size_t(k) * n + p + lat.shift(k);
+        hot.push_back({std::uint32_t(a), std::uint32_t(b), std::uint32_t(nodes.size() - 1), std::uint8_t(k), 0,
+                       i + 0.5 * D2Q9::ex[k], j + 0.5 * D2Q9::ey[k]});
       }
     }
-    if (out.size() > l0) segs.push_back({j, l0, std::uint32_t(out.size()), n0, std::uint32_t(nodes.size())});
-  }
 }
 
 void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<NodeChange>& changes) {
   const std::size_t nd = disks_.size();
   const int nx = lat.nx(), ny = lat.ny();
+  // The link loop addresses populations with 32-bit slots (HotLink).
+  if (double(lb::D2Q9::Q) * double(lat.padded_size()) >= 4294967296.0)
+    throw std::invalid_argument("disk links: lattice of " + std::to_string(lat.padded_size()) +
+                                " padded nodes is too large (9 x nodes must stay below 2^32)");
   if (per_disk_.size() != nd) {
     per_disk_.assign(nd, {});
     nodes_.assign(nd, {});
-    segments_.assign(nd, {});
+    hot_.assign(nd, {});
+    q_.assign(nd, {});
     for (std::size_t d = 0; d < nd; ++d) scan_disk(lat, d);
   } else {
     affected_.assign(nd, 0);
@@ -86,38 +104,59 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   }
   nlinks_ = 0;
   fallbacks_ = 0;
+  n_ = lat.padded_size();
+  for (int k = 0; k < D2Q9::Q; ++k) shift_[k] = lat.shift(k);
   node_offset_.assign(per_disk_.size() + 1, 0);
-  link_offset_.assign(per_disk_.size() + 1, 0);
   for (std::size_t d = 0; d < per_disk_.size(); ++d) {
     nlinks_ += per_disk_[d].size();
     node_offset_[d + 1] = node_offset_[d] + nodes_[d].size();
-    link_offset_[d + 1] = link_offset_[d] + per_disk_[d].size();
   }
   rho_.resize(node_offset_.back());
-  link_f_.resize(nlinks_);
-  link_t_.resize(nlinks_);
-  link_m_.resize(nlinks_);
-  // The segments by FB row (a counting sort; within a row in disk order), for the row-by-row
-  // passes: a row's links then read and write only populations of the rows around it.
+  // Visit the disks row by row (box origin j0, then i0, then index): neighbouring disks share
+  // cache lines of the populations, so a band of rows stays in cache while its disks' links run.
+  // Each disk's sums are its own, over its links in their fixed order: the visiting order and
+  // the threads change no bit.
+  order_.resize(per_disk_.size());
+  for (std::size_t d = 0; d < order_.size(); ++d) order_[d] = std::uint32_t(d);
+  std::sort(order_.begin(), order_.end(), [this](std::uint32_t a, std::uint32_t b) {
+    const SolidMap::Box &ba = map_.box(a), &bb = map_.box(b);
+    return ba.j0 != bb.j0 ? ba.j0 < bb.j0 : ba.i0 != bb.i0 ? ba.i0 < bb.i0 : a < b;
+  });
+  // Each disk under the rows of its FB nodes (the rows of its links, in link order), for the
+  // row-fused form; a counting sort by row, within a row in disk order.
+  fb_rows_.assign(per_disk_.size(), 0);
   row_start_.assign(std::size_t(ny) + 2, 0);
-  for (const auto& segs : segments_)
-    for (const RowSegment& g : segs) ++row_start_[std::size_t(g.j) + 2];
+  for (std::size_t d = 0; d < per_disk_.size(); ++d)
+    for (std::size_t l = 0; l < per_disk_[d].size(); ++l)
+      if (l == 0 || per_disk_[d][l].j != per_disk_[d][l - 1].j) {
+        ++fb_rows_[d];
+        ++row_start_[std::size_t(per_disk_[d][l].j) + 2];
+      }
   for (std::size_t j = 2; j < row_start_.size(); ++j) row_start_[j] += row_start_[j - 1];
-  row_segments_.resize(row_start_.back());
-  for (std::size_t d = 0; d < segments_.size(); ++d)
-    for (std::size_t g = 0; g < segments_[d].size(); ++g)
-      row_segments_[row_start_[std::size_t(segments_[d][g].j) + 1]++] = {std::uint32_t(d), std::uint32_t(g)};
-  row_start_.pop_back();  // now row j's segments start at row_start_[j]
+  row_disks_.resize(row_start_.back());
+  for (std::size_t d = 0; d < per_disk_.size(); ++d)
+    for (std::size_t l = 0; l < per_disk_[d].size(); ++l)
+      if (l == 0 || per_disk_[d][l].j != per_disk_[d][l - 1].j)
+        row_disks_[row_start_[std::size_t(per_disk_[d][l].j) + 1]++] = std::uint32_t(d);
+  row_start_.pop_back();  // row j's disks now start at row_start_[j]
   if (scheme_ != BounceBack::bouzidi) return;
-  for (auto& v : per_disk_)
-    for (BoundaryLink& L : v) {
+  for (std::size_t d = 0; d < per_disk_.size(); ++d) {
+    q_[d].resize(per_disk_[d].size());
+    for (std::size_t l = 0; l < per_disk_[d].size(); ++l) {
+      BoundaryLink& L = per_disk_[d][l];
       L.q = link_wall_fraction(disks_, std::size_t(L.disk), L.i, L.j, L.k);
       L.interpolated = L.q >= 0.5 || L.second_fluid;
       if (!L.interpolated) {
         L.q = 0.5;
         ++fallbacks_;
       }
+      HotLink& H = hot_[d][l];
+      H.interpolated = L.interpolated;
+      H.wx = L.i + L.q * D2Q9::ex[L.k];
+      H.wy = L.j + L.q * D2Q9::ey[L.k];
+      q_[d][l] = L.q;
     }
+  }
 }
 
 std::vector<BoundaryLink> ParticleBoundary::links() const {
@@ -127,143 +166,147 @@ std::vector<BoundaryLink> ParticleBoundary::links() const {
   return all;
 }
 
-void ParticleBoundary::apply(const lb::Lattice& lat, double* fn, double, double) {
-  exchange(lat, fn, lb::StreamedLayout{lat.padded_size(), lat});
-}
+void ParticleBoundary::apply(const lb::Lattice&, double* fn, double, double) { exchange<false>(fn); }
 
-void ParticleBoundary::fill_ghosts(const lb::Lattice& lat, double* f, double, double) {
-  exchange(lat, f, lb::SwappedLayout{lat.padded_size(), lat});
-}
+void ParticleBoundary::fill_ghosts(const lb::Lattice&, double* f, double, double) { exchange<true>(f); }
 
-void ParticleBoundary::apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) {
-  const bool timed = omp_get_thread_num() == 0;
-  const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-  if (swapped)
-    exchange_rows(f, lb::SwappedLayout{lat.padded_size(), lat}, j0, j1);
-  else
-    exchange_rows(f, lb::StreamedLayout{lat.padded_size(), lat}, j0, j1);
-  if (timed) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void ParticleBoundary::finish_rows(const lb::Lattice&, double*, bool) {
-  const auto t0 = std::chrono::steady_clock::now();
-  sum_disks();
-  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-template <class Layout>
-void ParticleBoundary::exchange(const lb::Lattice& lat, double* fn, const Layout& at) {
-  const auto t0 = std::chrono::steady_clock::now();
-  // No link writes what another reads (each writes the population entering its FB node from its
-  // solid node; links read FB nodes' post-collision populations and populations entering from
-  // fluid nodes), and each link's terms have their own place: rows in any order, on any thread.
-  const bool threaded = nlinks_ >= kMinLinksForThreads;
-#pragma omp parallel for schedule(static) if (threaded)
-  for (int j = 0; j < lat.ny(); ++j) exchange_rows(fn, at, j, j + 1);
-  sum_disks();
-  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-template <class Layout>
-void ParticleBoundary::exchange_rows(double* f, const Layout& at, int j0, int j1) {
-  if (row_start_.empty()) return;  // no links found yet
-  const std::size_t nd = std::min(per_disk_.size(), disks_.size());
-  const std::size_t rows = row_start_.size() - 1;
-  for (std::size_t j = std::size_t(j0); j < std::size_t(j1) && j < rows; ++j)
-    for (std::size_t s = row_start_[j]; s < row_start_[j + 1]; ++s) {
-      const auto [d, g] = row_segments_[s];
-      if (d < nd) exchange_segment(d, segments_[d][g], f, at);
-    }
-}
-
-void ParticleBoundary::sum_disks() {
-  // Each disk's sums over its links in their fixed order (box scan order), whatever the order in
-  // which rows ran and the thread count: the same bits. Mass: over disks in disk order.
+void ParticleBoundary::begin_rows(const lb::Lattice&) {
   const std::size_t nd = disks_.size();
   fx_.assign(nd, 0.0);
   fy_.assign(nd, 0.0);
   tq_.assign(nd, 0.0);
-  double mass = 0.0;
-  for (std::size_t d = 0; d < std::min(per_disk_.size(), nd); ++d) {
-    const std::vector<BoundaryLink>& links = per_disk_[d];
-    const double* lf = link_f_.data() + link_offset_[d];
-    const double* lt = link_t_.data() + link_offset_[d];
-    const double* lm = link_m_.data() + link_offset_[d];
-    double sfx = 0.0, sfy = 0.0, stq = 0.0, m = 0.0;
-    for (std::size_t l = 0; l < links.size(); ++l) {
-      sfx += lf[l] * D2Q9::ex[links[l].k];
-      sfy += lf[l] * D2Q9::ey[links[l].k];
-      stq += lt[l];
-      m += lm[l];
+  mass_.assign(nd, 0.0);
+  pending_ = fb_rows_;
+}
+
+void ParticleBoundary::apply_rows(const lb::Lattice&, double* f, bool swapped, int j0, int j1) {
+  const bool timed = omp_get_thread_num() == 0;
+  const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  swapped ? exchange_rows<true>(f, j0, j1) : exchange_rows<false>(f, j0, j1);
+  if (timed) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <bool Swapped>
+void ParticleBoundary::exchange_rows(double* f, int j0, int j1) {
+  if (row_start_.empty() || pending_.size() != per_disk_.size()) return;  // no links found yet
+  const std::size_t nd = std::min(per_disk_.size(), disks_.size());
+  const std::size_t rows = row_start_.size() - 1;
+  const bool bouzidi = scheme_ == BounceBack::bouzidi;
+  for (std::size_t j = std::size_t(j0); j < std::size_t(j1) && j < rows; ++j)
+    for (std::size_t s = row_start_[j]; s < row_start_[j + 1]; ++s) {
+      const std::size_t d = row_disks_[s];
+      // The thread that hands over a disk's last FB row runs its links (once: the counter).
+      if (std::atomic_ref<int>(pending_[d]).fetch_sub(1, std::memory_order_acq_rel) == 1 && d < nd)
+        mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, f) : exchange_disk<Swapped, false>(d, f);
     }
-    fx_[d] = sfx;
-    fy_[d] = sfy;
-    tq_[d] = stq;
-    mass += m;
-  }
+}
+
+void ParticleBoundary::finish_rows(const lb::Lattice&) {
+  double mass = 0.0;
+  for (std::size_t d = 0; d < mass_.size(); ++d) mass += mass_[d];  // disk order: deterministic
   link_mass_ = mass;
 }
 
-template <class Layout>
-void ParticleBoundary::exchange_segment(std::size_t d, const RowSegment& s, double* fn, const Layout& at) {
-  // `at` finds a node's post-collision populations f_m(x, t+) (after a push sweep: at x + e_m; in
-  // the AA swapped layout: in slot opp(m) of x) and the populations entering a node.
-  const BoundaryLink* links = per_disk_[d].data();
-  const std::size_t* nodes = nodes_[d].data();
+template <bool Swapped>
+void ParticleBoundary::exchange(double* fn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t nd = disks_.size();
+  fx_.assign(nd, 0.0);
+  fy_.assign(nd, 0.0);
+  tq_.assign(nd, 0.0);
+  mass_.assign(nd, 0.0);
+  // Links are grouped by disk and a disk's links run on one thread in a fixed order, so every sum
+  // is the same whatever the thread count. No link writes what another reads: each writes the
+  // population entering its FB node from its solid node, and links read FB nodes' post-collision
+  // populations and populations entering from fluid nodes.
+  const long ndisks = long(std::min(per_disk_.size(), nd));
+  const bool threaded = nlinks_ >= kMinLinksForThreads;
+  const bool bouzidi = scheme_ == BounceBack::bouzidi;
+#pragma omp parallel for schedule(static) if (threaded)
+  for (long n = 0; n < long(order_.size()); ++n) {
+    const std::size_t d = order_[std::size_t(n)];
+    if (long(d) < ndisks)
+      mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, fn) : exchange_disk<Swapped, false>(d, fn);
+  }
+  double mass = 0.0;
+  for (std::size_t d = 0; d < nd; ++d) mass += mass_[d];  // disk order: deterministic
+  link_mass_ = mass;
+  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <bool Swapped, bool Interpolating>
+double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
+  const HotLink* links = hot_[d].data();
+  const double* qs = q_[d].data();
+  const std::vector<std::size_t>& nodes = nodes_[d];
+  const std::size_t nl = hot_[d].size(), nn = nodes.size();
   double* rho = rho_.data() + node_offset_[d];
-  // Pass 1: density of each FB node, the sum of its post-collision populations (the links write
-  // only populations entering a node, never its post-collision ones, so the sum holds for all its
-  // links). No branch and no node waits on another: the sums of the nodes overlap.
-  for (std::size_t u = s.n0; u < s.n1; ++u) {
-    const std::size_t p = nodes[u];
+  // The disk's link records come from beyond the L2 cache (the sweep passed in between): ask for
+  // all their lines now, so that they arrive while pass 1 runs.
+  for (std::size_t l = 0; l < nl; l += 64 / sizeof(HotLink)) __builtin_prefetch(links + l);
+  // Pass 1: density of each FB node, the sum of its post-collision populations f_m(x, t+) (after
+  // an even AA sweep in slot opp(m) of x, after a push sweep at x + e_m: lb/layout.hpp). The links
+  // write only populations entering a node, never its post-collision ones, so the sum holds for
+  // all its links. No branch and no node waits on another: the sums of the disk's nodes overlap.
+  std::ptrdiff_t post[D2Q9::Q];
+  for (int m = 0; m < D2Q9::Q; ++m)
+    post[m] = Swapped ? std::ptrdiff_t(D2Q9::opp[m] * n_) : std::ptrdiff_t(m * n_) + shift_[m];
+  for (std::size_t u = 0; u < nn; ++u) {
+    const double* x = fn + nodes[u];
     double r = 0.0;
-    for (int m = 0; m < D2Q9::Q; ++m) r += fn[at.post(m, p)];
+    for (int m = 0; m < D2Q9::Q; ++m) r += x[post[m]];
     rho[u] = r;
   }
-  // Pass 2: bounce-back and momentum exchange per link; each link's terms to its own place.
+  // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals.
   const double xc = disks_.x[d], yc = disks_.y[d];
   const double vx = disks_.vx[d], vy = disks_.vy[d], om = disks_.omega[d];
-  double* lf = link_f_.data() + link_offset_[d];
-  double* lt = link_t_.data() + link_offset_[d];
-  double* lm = link_m_.data() + link_offset_[d];
-  for (std::size_t l = s.l0; l < s.l1; ++l) {
-    const BoundaryLink& L = links[l];
-    const int k = L.k, o = D2Q9::opp[k];
-    // f_k(x_FB, t+): the FB node's post-collision population towards the SB node.
-    const double fk = fn[at.post(k, L.p)];
+  double mass = 0.0, sfx = 0.0, sfy = 0.0, stq = 0.0;
+  for (std::size_t l = 0; l < nl; ++l) {
+    const HotLink& L = links[l];
+    const int k = L.k;
+    const double ex = kEx[k], ey = kEy[k];
+    // f_k(x_FB, t+), the FB node's post-collision population towards the SB node, is read at
+    // `in`; f_o(x_FB, t + dt), the population entering x_FB from the wall, is written at `out`.
+    const std::size_t in = Swapped ? L.a : L.b, out = Swapped ? L.b : L.a;
+    const double fk = fn[in];
     // Boundary velocity at the wall point x_FB + q e_k, V_b = v + omega x r (paper eq. 6; simple: q = 1/2).
-    const double q = L.q;
-    const double rx = L.i + q * D2Q9::ex[k] - xc, ry = L.j + q * D2Q9::ey[k] - yc;
+    const double rx = L.wx - xc, ry = L.wy - yc;
     const double ubx = vx - om * ry, uby = vy + om * rx;  // DiskGeometry::surface_velocity
-    const double eu = D2Q9::ex[k] * ubx + D2Q9::ey[k] * uby;
+    const double eu = ex * ubx + ey * uby;
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
-    const double alpha = 3.0 * D2Q9::w[k] * rho[L.node];
+    const double alpha = k3w[k] * rho[L.node];
     const double moving = -2.0 * alpha * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
     double fo;
-    if (!L.interpolated) {
+    if (!Interpolating || !L.interpolated) {
       // f_{-sigma i}(x_FB, t + dt) = f_{sigma i}(x_FB, t+) - 2 alpha V_b . e_i   (paper eq. 6)
       fo = fk + moving;
-    } else if (q < 0.5) {
+    } else if (const double q = qs[l]; q < 0.5) {
       // f_o(x_FB, t+1) = 2q f_k(x_FB, t+) + (1 - 2q) f_k(x_FB - e_k, t+) + moving term
       // (Bouzidi, Firdaouss & Lallemand 2001, linear, q < 1/2; moving-wall term: Lallemand & Luo 2003).
-      // f_k(x_FB - e_k, t+) is the population k entering x_FB.
-      fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[at.entering(k, L.p)] + moving;
+      // f_k(x_FB - e_k, t+), the population k entering x_FB, sits one step -e_k from `in`.
+      fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[in - shift_[k]] + moving;
     } else {
       // f_o(x_FB, t+1) = [f_k(x_FB, t+) + (2q - 1) f_o(x_FB, t+) + moving term] / (2q)
       // (Bouzidi et al. 2001, linear, q >= 1/2; moving-wall term / 2q: Lallemand & Luo 2003).
-      fo = (fk + (2.0 * q - 1.0) * fn[at.post(o, L.p)] + moving) / (2.0 * q);
+      // f_o(x_FB, t+), the FB node's post-collision population o, sits one step -e_k from `out`.
+      fo = (fk + (2.0 * q - 1.0) * fn[out - shift_[k]] + moving) / (2.0 * q);
     }
-    fn[at.entering(o, L.p)] = fo;  // f_o(x_FB, t + dt), the population entering x_FB from the wall
-    lm[l] = fo - fk;               // f_k left the fluid into the SB node, f_o entered it
+    fn[out] = fo;
+    mass += fo - fk;  // f_k left the fluid into the SB node, f_o entered it
     // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et
     // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).
     const double f = fk + fo;
-    const double Fx = f * D2Q9::ex[k], Fy = f * D2Q9::ey[k];
-    lf[l] = f;
+    const double Fx = f * ex, Fy = f * ey;
+    sfx += Fx;
+    sfy += Fy;
     // T_sigma = r_c x F_sigma, r_c from the centre to the wall point of the link   (paper eq. 8)
-    lt[l] = rx * Fy - ry * Fx;
+    stq += rx * Fy - ry * Fx;
   }
+  fx_[d] = sfx;
+  fy_[d] = sfy;
+  tq_[d] = stq;
+  return mass;
 }
 
 }  // namespace lbde::coupling

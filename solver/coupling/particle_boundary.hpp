@@ -49,11 +49,14 @@ class ParticleBoundary final : public lb::Boundary {
   // The same links, forces and torques for the in-place (AA) fluid after its even sweep.
   void fill_ghosts(const lb::Lattice& lat, double* f, double gx, double gy) override;
   bool in_place_ready() const override { return true; }
-  // Row-fused form (the in-place fluid's sweep hands over each row): the links whose FB node lies
-  // in rows [j0, j1); finish_rows() then forms each disk's sums. Same bits as apply()/fill_ghosts().
+  // Row-fused form (the in-place fluid's sweep hands over its rows): a disk's links run as soon as
+  // every row of its FB nodes was handed over (its box rows are then still in cache), whichever
+  // thread hands over the last one; the same arithmetic per disk as apply()/fill_ghosts(), the
+  // same bits.
   bool fuses_rows() const override { return true; }
+  void begin_rows(const lb::Lattice& lat) override;
   void apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) override;
-  void finish_rows(const lb::Lattice& lat, double* f, bool swapped) override;
+  void finish_rows(const lb::Lattice& lat) override;
   lb::BoundaryStage stage() const override { return lb::BoundaryStage::Wall; }
   std::string describe() const override;
 
@@ -76,38 +79,49 @@ class ParticleBoundary final : public lb::Boundary {
   double apply_seconds() const { return apply_s_; }
 
  private:
-  // The links of one disk in one row: links [l0, l1) and FB nodes [n0, n1) of the disk's lists.
-  struct RowSegment {
-    int j;
-    std::uint32_t l0, l1, n0, n1;
+  // Swapped: the populations after an even AA sweep (lb::SwappedLayout), else after a push or odd
+  // AA sweep (lb::StreamedLayout).
+  template <bool Swapped>
+  void exchange(double* f);
+  // The links of disk d (Interpolating: the bouzidi scheme); returns the fluid mass they added.
+  template <bool Swapped, bool Interpolating>
+  double exchange_disk(std::size_t d, double* f);
+  // What the link loop reads of a link, 32 B (the links of all disks are read once per step, from
+  // beyond the L2 cache: their size is the loop's cost). a = slot opp(k) of x_FB, b = slot k of
+  // x_SB = x_FB + e_k in the population array (component m at m * padded size): after a push (or
+  // odd AA) sweep the link reads f_k(x_FB, t+) at b and writes the population entering x_FB from
+  // the wall at a, after an even AA sweep the other way round (lb/layout.hpp).
+  struct HotLink {
+    std::uint32_t a, b;
+    std::uint32_t node;         // BoundaryLink::node
+    std::uint8_t k;             // BoundaryLink::k
+    std::uint8_t interpolated;  // BoundaryLink::interpolated
+    double wx, wy;              // the wall point x_FB + q e_k (lattice units)
   };
-  // Whole-lattice form: every row, then the sums.
-  template <class Layout>
-  void exchange(const lb::Lattice& lat, double* f, const Layout& at);
-  // The links of rows [j0, j1): bounce-back, and each link's momentum and mass into out_.
-  template <class Layout>
-  void exchange_rows(double* f, const Layout& at, int j0, int j1);
-  template <class Layout>
-  void exchange_segment(std::size_t d, const RowSegment& s, double* f, const Layout& at);
-  // Each disk's force, torque and mass from its links' terms, in its link order.
-  void sum_disks();
+  static_assert(sizeof(HotLink) == 32);
   const SolidMap& map_;
   const DiskGeometry& disks_;
   BounceBack scheme_;
+  std::vector<std::vector<HotLink>> hot_;  // per disk, in the order of per_disk_
+  std::vector<std::vector<double>> q_;     // per disk: BoundaryLink::q (bouzidi)
   void scan_disk(const lb::Lattice& lat, std::size_t d);
-  std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order (j, i, k)
-  std::vector<std::vector<RowSegment>> segments_;    // each disk's links split by FB row
+  std::vector<std::vector<BoundaryLink>> per_disk_;  // links of each disk, in box scan order
   std::vector<std::uint8_t> affected_;               // scratch of rebuild_links
   std::size_t nlinks_ = 0;                           // links of all disks
   std::vector<std::vector<std::size_t>> nodes_;      // FB nodes of each disk (padded index), in link order
   std::vector<std::size_t> node_offset_;             // first FB node of each disk in rho_ (size disks + 1)
-  std::vector<std::size_t> link_offset_;             // first link of each disk in the link terms (size disks + 1)
   std::vector<double> rho_;                          // scratch: density of each disk's FB nodes
-  // Segments of each row (disk, segment), rows in order: row j's are [row_start_[j], row_start_[j + 1]).
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> row_segments_;
+  std::vector<std::uint32_t> order_;                 // disks in row order of their boxes (cache reuse)
+  std::vector<double> mass_;                         // scratch: link mass per disk
+  // Row-fused form: the disks with FB nodes in each row (row j's: [row_start_[j], row_start_[j + 1])),
+  // each disk's number of FB rows, and per step the rows still to come before its links can run.
+  std::vector<std::uint32_t> row_disks_;
   std::vector<std::size_t> row_start_;
-  // Per link (at link_offset_[d] + l): f_k + f_o, its torque r x F and its mass f_o - f_k.
-  std::vector<double> link_f_, link_t_, link_m_;
+  std::vector<int> fb_rows_, pending_;
+  template <bool Swapped>
+  void exchange_rows(double* f, int j0, int j1);
+  std::size_t n_ = 0;                       // padded lattice size (component stride)
+  std::ptrdiff_t shift_[lb::D2Q9::Q] = {};  // index shift of each direction
   std::size_t fallbacks_ = 0;
   std::vector<double> fx_, fy_, tq_;
   double link_mass_ = 0;

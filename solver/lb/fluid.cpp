@@ -92,14 +92,17 @@ void Fluid::step_in_place(bool even) {
   // apply_rows): the same arithmetic on the same values as after the sweep, with the rows in cache.
   std::vector<Boundary*> fused;
   for (const auto& b : boundaries_)
-    if (row_fusion_ && b->fuses_rows()) fused.push_back(b.get());
+    if (row_fusion_ && b->fuses_rows()) {
+      fused.push_back(b.get());
+      b->begin_rows(lat_);
+    }
   const CollideStream::RowHook rows = [&](int j0, int j1) {
     for (Boundary* b : fused) b->apply_rows(lat_, f, even, j0, j1);
   };
   sweep_->run_in_place(lat_, f, !even, gx_, gy_, fused.empty() ? nullptr : &rows);
   for (const auto& b : boundaries_) {
     if (row_fusion_ && b->fuses_rows())
-      b->finish_rows(lat_, f, even);
+      b->finish_rows(lat_);
     else if (even)
       b->fill_ghosts(lat_, f, gx_, gy_);
     else

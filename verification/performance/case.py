@@ -304,7 +304,7 @@ def body(args):
                 parts = {k: piece(s, k + "_s") for k in
                          ("mapping", "collide_stream", "boundaries", "links", "forces", "dem", "fluid_step")}
                 split[(name, t)] = parts
-                lattice = parts["collide_stream"] + parts["boundaries"] + parts["links"]
+                lattice = parts["fluid_step"]  # the real Fluid::step: sweep with fused links + boundaries
                 row["lattice-part MLUPS"] = counter(b, "cells") / lattice / 1e6  # nodes / lattice time
                 row["lattice part / periodic BGK"] = row["lattice-part MLUPS"] / ref if ref else float("nan")
                 total = sum(parts[k] for k in ("mapping", "collide_stream", "boundaries", "links", "forces", "dem"))
@@ -515,10 +515,14 @@ def body(args):
         "once, no write-allocate) and with streaming stores (plus the partial head and tail line "
         "of each row), 216 B with ordinary stores between two lattices (write-allocate). 'eff. / NT copy' = MLUPS x bytes "
         "per update / copy bandwidth; above 1 means part of the traffic was served by the caches.",
-        "Scene MLUPS count every lattice node (solid ones included). The step split runs each part "
-        "from outside: Coupler::map(); the sweep and each boundary operator on a shadow copy of the "
-        "populations of the same lattice; the real Fluid::step(); a replica of the Coupler's private "
-        "force hand-over; Engine::run(). 'lattice part' = collide-stream + boundaries + disk links.",
+        "Scene MLUPS count every lattice node (solid ones included). The step split times the parts "
+        "of real steps from outside: Coupler::map(); Fluid::step(), the lattice part: the in-place "
+        "sweep with the disk links fused into it (each disk's links run as soon as the rows of its "
+        "boundary nodes are swept, while they are in cache) and the domain boundaries; inside it, "
+        "the disk links (ParticleBoundary::apply_seconds(), with 2 threads the first thread's time) "
+        "and the domain boundaries (timed alone on a shadow copy of the populations); collide-stream "
+        "= Fluid::step - links - boundaries; a replica of the Coupler's private force hand-over; "
+        "Engine::run(). 'lattice part' MLUPS = lattice nodes / Fluid::step time.",
     ]
     if smoke:
         notes.insert(0, "Gate (smoke) mode: small sizes and one repetition; it checks that the benchmark "

@@ -180,10 +180,7 @@ void ParticleBoundary::begin_rows(const lb::Lattice&) {
 }
 
 void ParticleBoundary::apply_rows(const lb::Lattice&, double* f, bool swapped, int j0, int j1) {
-  const bool timed = omp_get_thread_num() == 0;
-  const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   swapped ? exchange_rows<true>(f, j0, j1) : exchange_rows<false>(f, j0, j1);
-  if (timed) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 template <bool Swapped>
@@ -192,13 +189,21 @@ void ParticleBoundary::exchange_rows(double* f, int j0, int j1) {
   const std::size_t nd = std::min(per_disk_.size(), disks_.size());
   const std::size_t rows = row_start_.size() - 1;
   const bool bouzidi = scheme_ == BounceBack::bouzidi;
+  // The first thread's time in the links, taken only around rows where a disk's links run.
+  const bool timed = omp_get_thread_num() == 0;
+  std::chrono::steady_clock::time_point t0{};
+  bool ran = false;
   for (std::size_t j = std::size_t(j0); j < std::size_t(j1) && j < rows; ++j)
     for (std::size_t s = row_start_[j]; s < row_start_[j + 1]; ++s) {
       const std::size_t d = row_disks_[s];
       // The thread that hands over a disk's last FB row runs its links (once: the counter).
-      if (std::atomic_ref<int>(pending_[d]).fetch_sub(1, std::memory_order_acq_rel) == 1 && d < nd)
+      if (std::atomic_ref<int>(pending_[d]).fetch_sub(1, std::memory_order_acq_rel) == 1 && d < nd) {
+        if (timed && !ran) t0 = std::chrono::steady_clock::now();
+        ran = true;
         mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, f) : exchange_disk<Swapped, false>(d, f);
+      }
     }
+  if (timed && ran) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void ParticleBoundary::finish_rows(const lb::Lattice&) {

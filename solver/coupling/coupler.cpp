@@ -24,6 +24,10 @@ Coupler::Coupler(lb::Fluid& fluid, dem::Engine& engine, const units::UnitConvert
   auto pb = std::make_unique<ParticleBoundary>(map_, geom_, opt.bounce_back);
   pb_ = pb.get();
   fluid_.add_boundary(std::move(pb));
+  // The sweep keeps each node's density for the links' moving-wall term (paper eq. 6: alpha with
+  // the FB node's density), instead of the links summing nine populations per FB node again.
+  fluid_.keep_density(true);
+  pb_->set_density(fluid_.density());
 }
 
 void Coupler::sync_geometry() {

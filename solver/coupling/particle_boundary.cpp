@@ -249,18 +249,21 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
   // The disk's link records come from beyond the L2 cache (the sweep passed in between): ask for
   // all their lines now, so that they arrive while pass 1 runs.
   for (std::size_t l = 0; l < nl; l += 64 / sizeof(HotLink)) __builtin_prefetch(links + l);
-  // Pass 1: density of each FB node, the sum of its post-collision populations f_m(x, t+) (after
-  // an even AA sweep in slot opp(m) of x, after a push sweep at x + e_m: lb/layout.hpp). The links
-  // write only populations entering a node, never its post-collision ones, so the sum holds for
-  // all its links. No branch and no node waits on another: the sums of the disk's nodes overlap.
-  std::ptrdiff_t post[D2Q9::Q];
-  for (int m = 0; m < D2Q9::Q; ++m)
-    post[m] = Swapped ? std::ptrdiff_t(D2Q9::opp[m] * n_) : std::ptrdiff_t(m * n_) + shift_[m];
-  for (std::size_t u = 0; u < nn; ++u) {
-    const double* x = fn + nodes[u];
-    double r = 0.0;
-    for (int m = 0; m < D2Q9::Q; ++m) r += x[post[m]];
-    rho[u] = r;
+  // Pass 1 (without the fluid's density field): density of each FB node, the sum of its
+  // post-collision populations f_m(x, t+) (after an even AA sweep in slot opp(m) of x, after a push
+  // sweep at x + e_m: lb/layout.hpp). The links write only populations entering a node, never its
+  // post-collision ones, so the sum holds for all its links. No branch and no node waits on
+  // another: the sums of the disk's nodes overlap.
+  if (!density_) {
+    std::ptrdiff_t post[D2Q9::Q];
+    for (int m = 0; m < D2Q9::Q; ++m)
+      post[m] = Swapped ? std::ptrdiff_t(D2Q9::opp[m] * n_) : std::ptrdiff_t(m * n_) + shift_[m];
+    for (std::size_t u = 0; u < nn; ++u) {
+      const double* x = fn + nodes[u];
+      double r = 0.0;
+      for (int m = 0; m < D2Q9::Q; ++m) r += x[post[m]];
+      rho[u] = r;
+    }
   }
   // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals.
   const double xc = disks_.x[d], yc = disks_.y[d];
@@ -280,7 +283,9 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
     const double eu = ex * ubx + ey * uby;
     // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
     // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
-    const double alpha = k3w[k] * rho[L.node];
+    // (The FB node's padded index is a - opp(k) n, BoundaryLink::a.)
+    const double rho_fb = density_ ? density_[L.a - std::size_t(D2Q9::opp[k]) * n_] : rho[L.node];
+    const double alpha = k3w[k] * rho_fb;
     const double moving = -2.0 * alpha * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
     double fo;
     if (!Interpolating || !L.interpolated) {

@@ -64,6 +64,11 @@ class ParticleBoundary final : public lb::Boundary {
   // Every link, disk after disk (a copy, for inspection), and their number.
   std::vector<BoundaryLink> links() const;
   std::size_t link_count() const { return nlinks_; }
+  // The fluid's density field (lb::Fluid::keep_density, padded indexing), written by the sweep
+  // that precedes the links: alpha then takes the FB node's density from it instead of summing
+  // the node's populations (the same density up to round-off: the collision conserves mass).
+  // nullptr (default): sum them.
+  void set_density(const double* rho) { density_ = rho; }
   // Links of the last rebuild that fell back to simple bounce-back (bouzidi only).
   std::size_t fallback_links() const { return fallbacks_; }
   // Force and torque on each disk from the last step's links (before the two-step average).
@@ -123,6 +128,7 @@ class ParticleBoundary final : public lb::Boundary {
   std::size_t n_ = 0;                       // padded lattice size (component stride)
   std::ptrdiff_t shift_[lb::D2Q9::Q] = {};  // index shift of each direction
   std::size_t fallbacks_ = 0;
+  const double* density_ = nullptr;
   std::vector<double> fx_, fy_, tq_;
   double link_mass_ = 0;
   double apply_s_ = 0;

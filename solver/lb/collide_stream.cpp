@@ -82,9 +82,10 @@ struct alignas(64) RowBuffer {
 // Collides nodes [0, len) whose populations are s[k][ii]; writes the results to o[k][ii]. The
 // outputs may be the inputs' own places (the in-place AA sweep): a node reads all nine values before
 // it writes, and no address is read by one node and written by another.
-template <class Collision, bool Forced>
+template <class Collision, bool Forced, bool StoreRho>
 __attribute__((always_inline)) inline void collide_nodes(const Collision& c, const double* const* s,
-                                                         double* const* o, int len, double gx, double gy) {
+                                                         double* const* o, int len, double gx, double gy,
+                                                         double* rho_out) {
   const double *s0 = s[0], *s1 = s[1], *s2 = s[2], *s3 = s[3], *s4 = s[4], *s5 = s[5], *s6 = s[6], *s7 = s[7],
                *s8 = s[8];
   double *o0 = o[0], *o1 = o[1], *o2 = o[2], *o3 = o[3], *o4 = o[4], *o5 = o[5], *o6 = o[6], *o7 = o[7],
@@ -98,6 +99,7 @@ __attribute__((always_inline)) inline void collide_nodes(const Collision& c, con
     // Moments with the half-force shift (paper eq. 4; Guo et al. 2002, eq. 20), written out for
     // the D2Q9 order of velocity_set.hpp: e_x = (0,1,0,-1,0,1,-1,-1,1), e_y = (0,0,1,0,-1,1,1,-1,-1).
     const double rho = ((fl[0] + fl[1]) + (fl[2] + fl[3])) + ((fl[4] + fl[5]) + (fl[6] + fl[7])) + fl[8];
+    if constexpr (StoreRho) rho_out[ii] = rho;  // the node's density, kept for the disk links
     const double jx = (fl[1] - fl[3]) + (fl[5] - fl[6]) + (fl[8] - fl[7]);
     const double jy = (fl[2] - fl[4]) + (fl[5] + fl[6]) - (fl[7] + fl[8]);
     const double Fx = rho * gx, Fy = rho * gy;  // F = rho g, a uniform acceleration (Guo et al. 2002)
@@ -129,13 +131,17 @@ __attribute__((always_inline)) inline void write_out(double* d, const double* b,
   for (; i < e; ++i) d[i] = b[i];
 }
 
-// One row: collide every node and push its populations to dst[k][i] (the targets, paper eq. 5).
+// One row: collide every node and push its populations to dst[k][i] (the targets, paper eq. 5);
+// with `rho`, each node's density to rho[i].
 template <class Collision, bool Forced, bool Streaming, class Lines>
 __attribute__((always_inline)) inline void sweep_row(const Collision& c, const double* const* src,
                                                      double* const* dst, int nx, double gx, double gy,
-                                                     RowBuffer& buf) {
+                                                     RowBuffer& buf, double* rho) {
   if constexpr (!Streaming) {
-    collide_nodes<Collision, Forced>(c, src, dst, nx, gx, gy);
+    if (rho)
+      collide_nodes<Collision, Forced, true>(c, src, dst, nx, gx, gy, rho);
+    else
+      collide_nodes<Collision, Forced, false>(c, src, dst, nx, gx, gy, nullptr);
   } else {
     int w[Q] = {};  // per direction: first node not yet written out
     for (int i0 = 0; i0 < nx; i0 += kChunk) {
@@ -146,7 +152,10 @@ __attribute__((always_inline)) inline void sweep_row(const Collision& c, const d
         s[k] = src[k] + i0;
         o[k] = buf.v[k] + kLine;
       }
-      collide_nodes<Collision, Forced>(c, s, o, len, gx, gy);
+      if (rho)
+        collide_nodes<Collision, Forced, true>(c, s, o, len, gx, gy, rho + i0);
+      else
+        collide_nodes<Collision, Forced, false>(c, s, o, len, gx, gy, nullptr);
       const bool last = i0 + len == nx;
       for (int k = 0; k < Q; ++k) {
         // Write out up to the last line boundary reached (the whole row in the last chunk); the
@@ -161,13 +170,14 @@ __attribute__((always_inline)) inline void sweep_row(const Collision& c, const d
 }
 
 template <class Collision, bool Forced, bool Streaming>
-using RowFn = void (*)(const Collision&, const double* const*, double* const*, int, double, double, RowBuffer&);
+using RowFn = void (*)(const Collision&, const double* const*, double* const*, int, double, double, RowBuffer&,
+                       double*);
 
 // The row loop compiled for the build's instruction set (x86-64 baseline, SSE2, unless LBDE_NATIVE).
 template <class Collision, bool Forced, bool Streaming>
 void row_build_isa(const Collision& c, const double* const* src, double* const* dst, int nx, double gx, double gy,
-                   RowBuffer& buf) {
-  sweep_row<Collision, Forced, Streaming, LinesBuildIsa>(c, src, dst, nx, gx, gy, buf);
+                   RowBuffer& buf, double* rho) {
+  sweep_row<Collision, Forced, Streaming, LinesBuildIsa>(c, src, dst, nx, gx, gy, buf, rho);
 }
 
 #if LBDE_RUNTIME_DISPATCH
@@ -176,14 +186,15 @@ void row_build_isa(const Collision& c, const double* const* src, double* const* 
 // same order, so all three variants give the same bits.
 template <class Collision, bool Forced, bool Streaming>
 __attribute__((target("avx2"))) void row_avx2(const Collision& c, const double* const* src, double* const* dst,
-                                              int nx, double gx, double gy, RowBuffer& buf) {
-  sweep_row<Collision, Forced, Streaming, LinesAvx2>(c, src, dst, nx, gx, gy, buf);
+                                              int nx, double gx, double gy, RowBuffer& buf, double* rho) {
+  sweep_row<Collision, Forced, Streaming, LinesAvx2>(c, src, dst, nx, gx, gy, buf, rho);
 }
 
 template <class Collision, bool Forced, bool Streaming>
 __attribute__((target("avx512f"), optimize("fp-contract=off"))) void row_avx512(
-    const Collision& c, const double* const* src, double* const* dst, int nx, double gx, double gy, RowBuffer& buf) {
-  sweep_row<Collision, Forced, Streaming, LinesAvx512>(c, src, dst, nx, gx, gy, buf);
+    const Collision& c, const double* const* src, double* const* dst, int nx, double gx, double gy, RowBuffer& buf,
+    double* rho) {
+  sweep_row<Collision, Forced, Streaming, LinesAvx512>(c, src, dst, nx, gx, gy, buf, rho);
 }
 
 enum class CpuIsa { baseline, avx2, avx512 };
@@ -232,19 +243,20 @@ class CollideStreamSweep final : public CollideStream {
     return 2 * Q * lat.padded_size() * sizeof(double) > streaming_threshold_bytes();
   }
 
-  void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy,
-                    const RowHook* rows) const override {
+  void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy, const RowHook* rows,
+                    double* density) const override {
     const bool forced = !(gx == 0.0 && gy == 0.0);
-    forced ? sweep_in_place<true>(lat, f, odd, gx, gy, rows) : sweep_in_place<false>(lat, f, odd, 0.0, 0.0, rows);
+    forced ? sweep_in_place<true>(lat, f, odd, gx, gy, rows, density)
+           : sweep_in_place<false>(lat, f, odd, 0.0, 0.0, rows, density);
   }
 
-  void run(const Lattice& lat, const double* f, double* fn, double gx, double gy) const override {
+  void run(const Lattice& lat, const double* f, double* fn, double gx, double gy, double* density) const override {
     const bool nt = streaming(lat);
     const bool forced = !(gx == 0.0 && gy == 0.0);
     if (nt)
-      forced ? sweep<true, true>(lat, f, fn, gx, gy) : sweep<false, true>(lat, f, fn, 0.0, 0.0);
+      forced ? sweep<true, true>(lat, f, fn, gx, gy, density) : sweep<false, true>(lat, f, fn, 0.0, 0.0, density);
     else
-      forced ? sweep<true, false>(lat, f, fn, gx, gy) : sweep<false, false>(lat, f, fn, 0.0, 0.0);
+      forced ? sweep<true, false>(lat, f, fn, gx, gy, density) : sweep<false, false>(lat, f, fn, 0.0, 0.0, density);
   }
 
  private:
@@ -265,8 +277,8 @@ class CollideStreamSweep final : public CollideStream {
   // sweep, where its neighbour rows are done, and the rows next to another thread's block after all
   // threads have swept.
   template <bool Forced, bool Streaming, class Pointers>
-  void sweep_rows(const Lattice& lat, double gx, double gy, const Pointers& pointers,
-                  const RowHook* rows = nullptr) const {
+  void sweep_rows(const Lattice& lat, double gx, double gy, const Pointers& pointers, const RowHook* rows,
+                  double* density) const {
     const RowFn<Collision, Forced, Streaming> row = row_fn<Forced, Streaming>();
     const int nx = lat.nx(), ny = lat.ny();
     // Threads only pay on lattices well beyond the cache-resident size.
@@ -282,7 +294,7 @@ class CollideStreamSweep final : public CollideStream {
         const double* src[Q];
         double* dst[Q];
         pointers(lat.index(0, j), src, dst);
-        row(c_, src, dst, nx, gx, gy, buf);
+        row(c_, src, dst, nx, gx, gy, buf, density ? density + lat.index(0, j) : nullptr);
         if (rows && j - 1 >= lo && j - 1 < hi) (*rows)(j - 1, j);
       }
       if constexpr (Streaming) store_fence();
@@ -296,14 +308,14 @@ class CollideStreamSweep final : public CollideStream {
   }
 
   template <bool Forced, bool Streaming>
-  void sweep(const Lattice& lat, const double* f, double* fn, double gx, double gy) const {
+  void sweep(const Lattice& lat, const double* f, double* fn, double gx, double gy, double* density) const {
     const StreamedLayout at{lat.padded_size(), lat};
     sweep_rows<Forced, Streaming>(lat, gx, gy, [&](std::size_t r, const double** src, double** dst) {
       for (int k = 0; k < Q; ++k) {
         src[k] = f + at.entering(k, r);
         dst[k] = fn + at.post(k, r);  // push streaming target x + e_k, paper eq. 5
       }
-    });
+    }, nullptr, density);
   }
 
   // The AA pattern (Bailey et al. 2009) on one array. Even step: node x collides its own slots and
@@ -312,7 +324,8 @@ class CollideStreamSweep final : public CollideStream {
   // x + e_k (paper eq. 5): the natural post-stream layout again. Ordinary stores: every line written
   // was just read, so nothing is read for ownership (144 B per node).
   template <bool Forced>
-  void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy, const RowHook* rows) const {
+  void sweep_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy, const RowHook* rows,
+                      double* density) const {
     // Even: read the natural layout, write the swapped one; odd: read the swapped layout, write
     // the natural one (the places a push sweep writes).
     const StreamedLayout streamed{lat.padded_size(), lat};
@@ -322,7 +335,7 @@ class CollideStreamSweep final : public CollideStream {
         src[k] = f + (odd ? swapped.entering(k, r) : streamed.entering(k, r));
         dst[k] = f + (odd ? streamed.post(k, r) : swapped.post(k, r));
       }
-    }, rows);
+    }, rows, density);
   }
 
   Collision c_;

@@ -36,7 +36,11 @@ class CollideStream {
   // post-collision f_i lands at x + e_i, halo cells included (those leaving the domain). Halo cells
   // that no population enters are not written. `f` and `fn` must not overlap.
   // (gx, gy): uniform body force per unit mass, lattice units (Guo forcing, F = rho g).
-  virtual void run(const Lattice& lat, const double* f, double* fn, double gx, double gy) const = 0;
+  // `density` (optional, padded indexing): receives each node's density rho = sum f_i (paper eq. 4),
+  // the one its collision used (= that of its post-collision populations: the collision conserves
+  // mass), for the disk links' moving-wall term.
+  virtual void run(const Lattice& lat, const double* f, double* fn, double gx, double gy,
+                   double* density = nullptr) const = 0;
   // The in-place AA pattern (Bailey, Myre, Walsh, Lilja & Saar 2009) on one population array `f`:
   // odd = false collides every node in place, leaving f*_k(x) in slot opp(k) of x (the "swapped"
   // layout); odd = true reads the population entering x along e_k from slot opp(k) of x - e_k,
@@ -48,7 +52,7 @@ class CollideStream {
   // threads at a time on disjoint rows (Boundary::apply_rows: the rows are still in cache).
   using RowHook = std::function<void(int j0, int j1)>;
   virtual void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy,
-                            const RowHook* rows = nullptr) const = 0;
+                            const RowHook* rows = nullptr, double* density = nullptr) const = 0;
   virtual std::string name() const = 0;
   // Whether run() on this lattice uses streaming stores.
   virtual bool streaming(const Lattice& lat) const = 0;

@@ -57,6 +57,10 @@ class Fluid {
   // (default) or after it like the others; the same bits either way (a switch for benchmarks).
   void set_row_fusion(bool on) { row_fusion_ = on; }
   bool row_fusion() const { return row_fusion_; }
+  // Keep each node's density of the last sweep (padded indexing, density()): the disk links read it
+  // for their moving-wall term instead of summing populations again; costs 8 B per node and step.
+  void keep_density(bool on);
+  const double* density() const { return density_.empty() ? nullptr : density_.data(); }
   // Whether the fluid streams in place (AA pattern), and a name for reports.
   bool in_place() const { return in_place_; }
   std::string storage_name() const { return in_place_ ? "in-place (AA pattern)" : "two lattices (push)"; }
@@ -86,6 +90,7 @@ class Fluid {
   std::unique_ptr<CollideStream> sweep_;
   std::vector<std::unique_ptr<Boundary>> boundaries_;
   bool row_fusion_ = true;
+  std::vector<double> density_;  // keep_density(): rho of each node at its last collision
   // Index of the post-stream population k of padded node p in the current array.
   std::size_t slot(int k, std::size_t p) const {
     return swapped_ ? SwappedLayout{lat_.padded_size(), lat_}.entering(k, p)

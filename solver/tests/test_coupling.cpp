@@ -4,6 +4,8 @@
 // documented state of uncovered nodes, Galilean consistency of a co-moving disk, determinism.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -255,6 +257,96 @@ TEST(Coupling, CoupledRunsAreBitwiseReproducible) {
     ASSERT_EQ(a.size(), c.size());
     EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin()));  // exact, not approximate
     EXPECT_TRUE(std::equal(a.begin(), a.end(), c.begin()));
+  }
+}
+
+// The disk links fused into the in-place sweep (lb::Boundary::apply_rows, run as soon as a disk's
+// rows are swept, by whichever thread) against the same links after the sweep: the same bits, with
+// 1 and 2 threads, on a lattice large enough for the threaded sweep (thread seams cross disks).
+TEST(Coupling, LinksFusedIntoTheSweepGiveTheSameBitsAsAfterIt) {
+  auto run = [](bool fused, int threads, coupling::BounceBack bb, std::vector<double>& out) {
+    omp_set_num_threads(threads);
+    const units::UnitConverter uc(1e-3, 1e-6, 0.8, 1000.0);
+    lb::Fluid fluid(200, 120, lb::make_bgk_sweep(0.8),
+                    test::boundaries(std::make_unique<lb::PeriodicBoundary>(true, true)), 0.0, 0.0,
+                    lb::Storage::in_place);
+    fluid.set_row_fusion(fused);
+    ASSERT_GE(fluid.lattice().cells(), 16384);  // the sweep runs threaded
+    fluid.init_equilibrium(1.0, 0.03, 0.012);
+    dem::Engine engine(material());
+    for (int d = 0; d < 21; ++d) {  // three rows of disks, the middle one across the thread seam (row 60)
+      dem::DiskSpec a;
+      a.x = 15.3e-3 + 24e-3 * (d % 7), a.y = (30.2e-3 + 0.3e-3 * (d % 3)) * (1 + d / 7), a.radius = 4.5e-3;
+      a.density = 1500, a.vx = 1e-4 * (d % 3), a.vy = -1e-4 * (d % 2), a.omega = 0.02 * (d % 4);
+      engine.add_disk(a);
+    }
+    coupling::CouplingOptions opt;
+    opt.bounce_back = bb;
+    opt.substeps = 2;
+    opt.force_dt = true;
+    coupling::Coupler c(fluid, engine, uc, opt);
+    for (int s = 0; s < 41; ++s) {
+      c.step();
+      for (std::size_t d = 0; d < engine.size(); ++d) {
+        out.push_back(c.step_fx()[d]);
+        out.push_back(c.step_fy()[d]);
+        out.push_back(c.step_torque()[d]);
+      }
+    }
+    lb::MacroFields f;
+    fluid.fields(f);
+    out.insert(out.end(), f.ux.begin(), f.ux.end());
+    out.insert(out.end(), f.rho.begin(), f.rho.end());
+  };
+  const int saved = omp_get_max_threads();
+  for (auto bb : {coupling::BounceBack::simple, coupling::BounceBack::bouzidi}) {
+    std::vector<double> after, fused1, fused2;
+    run(false, 1, bb, after);
+    run(true, 1, bb, fused1);
+    run(true, 2, bb, fused2);
+    ASSERT_EQ(after.size(), fused1.size());
+    ASSERT_EQ(after.size(), fused2.size());
+    EXPECT_TRUE(std::equal(after.begin(), after.end(), fused1.begin()));
+    EXPECT_TRUE(std::equal(after.begin(), after.end(), fused2.begin()));
+  }
+  omp_set_num_threads(saved);
+}
+
+// The moving-wall term's density from the sweep's density field (Fluid::keep_density) against the
+// links' own sum of the FB node's populations: the same force and torque to round-off, on moving,
+// spinning disks (a wrong node or layout in either would differ at the size of the term itself).
+TEST(Coupling, DensityFieldOfTheSweepIsTheFbNodesDensity) {
+  struct Setup {
+    units::UnitConverter uc{1e-3, 1e-6, 0.8, 1000.0};
+    lb::Fluid fluid{80, 60, lb::make_bgk_sweep(0.8), test::boundaries(std::make_unique<lb::PeriodicBoundary>(true, true))};
+    dem::Engine engine{material()};
+    std::unique_ptr<coupling::Coupler> c;
+    explicit Setup(bool field) {
+      std::mt19937 gen(3);
+      std::uniform_real_distribution<double> noise(-0.02, 0.02);
+      fluid.init_equilibrium([&](int, int, double& rho, double& ux, double& uy) {
+        rho = 1.0 + noise(gen), ux = 0.02 + noise(gen), uy = noise(gen);
+      });
+      dem::DiskSpec a;
+      a.x = 30.3e-3, a.y = 28.7e-3, a.radius = 8.2e-3, a.density = 1500, a.vx = 2e-3, a.vy = -1e-3, a.omega = 0.4;
+      engine.add_disk(a);
+      coupling::CouplingOptions opt;
+      opt.substeps = 2;
+      opt.force_dt = true;
+      c = std::make_unique<coupling::Coupler>(fluid, engine, uc, opt);
+      EXPECT_NE(fluid.density(), nullptr);  // the coupler keeps the field
+      if (!field) const_cast<coupling::ParticleBoundary&>(c->particle_boundary()).set_density(nullptr);
+    }
+  };
+  Setup with(true), without(false);
+  for (int s = 0; s < 8; ++s) {
+    with.c->step();
+    without.c->step();
+    const double fx = with.c->step_fx()[0], fy = with.c->step_fy()[0], tq = with.c->step_torque()[0];
+    EXPECT_NEAR(without.c->step_fx()[0], fx, 1e-12 * std::abs(fx) + 1e-18) << s;
+    EXPECT_NEAR(without.c->step_fy()[0], fy, 1e-12 * std::abs(fy) + 1e-18) << s;
+    EXPECT_NEAR(without.c->step_torque()[0], tq, 1e-12 * std::abs(tq) + 1e-18) << s;
+    EXPECT_GT(std::abs(tq), 0.0);
   }
 }
 

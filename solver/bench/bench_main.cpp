@@ -212,10 +212,17 @@ Timing lattice_timing(const Settings& s, double cells, int reps) {
   return s.smoke ? Timing{1, iterations_for(cells, 1e8, 0.003)} : Timing{reps, iterations_for(cells, 1e8, 0.03)};
 }
 
-// Traffic model of one step of the scene's sweep (in place or two lattices).
+// Traffic model of one step of the scene's sweep (in place or two lattices), with the density
+// field the coupled scenes keep for the disk links (Fluid::keep_density: one more double written
+// per node, its lines read for ownership first).
 lb::SweepTraffic traffic_of(const lb::Fluid& f) {
   const auto& lat = f.lattice();
-  return f.in_place() ? lb::sweep_traffic_in_place(lat) : lb::sweep_traffic(lat, f.sweep().streaming(lat));
+  lb::SweepTraffic t = f.in_place() ? lb::sweep_traffic_in_place(lat) : lb::sweep_traffic(lat, f.sweep().streaming(lat));
+  if (f.density()) {
+    t.ordinary_bytes += 8.0 * double(lat.cells());
+    t.write_allocate_bytes += 8.0 * double(lat.cells());
+  }
+  return t;
 }
 
 void lattice_benchmark(const std::string& group, const std::vector<int>& threads, const std::string& kernel,

@@ -24,9 +24,13 @@ Reference
       "hydrodynamic radius"); its torque sequence is not monotone in the error and a pair-wise order
       of three resolutions means nothing (on R/h = 10, 20, 40 it comes out as -2.1). Its error is
       measured against the Bouzidi extrapolant (an independent reference of the same problem) on
-      octaves of geometrically similar resolutions, R/h = N0 2^k x {6, 7, 8, 9, 10, 11} / 6 with
-      N0 = 6 (octave k = 0, 1 in the gate, 0, 1, 2 in full mode), and the size of the staircase
-      error in an octave is its RMS over those six resolutions. The observed order between octaves
+      octaves of geometrically similar resolutions, R/h = N0 2^k x m / M with N0 = 6: in full mode
+      octaves k = 0, 1, 2 of M = 12 resolutions each, m = 12, ..., 23 (R/h = 6, 6.5, ..., 11.5;
+      12, 13, ..., 23; 24, 26, ..., 46), in the gate octaves k = 0, 1 of M = 6, m = 6, ..., 11
+      (R/h = 6, ..., 11; 12, 14, ..., 22). The size of the staircase error in an octave is its RMS
+      over the octave's resolutions: the error jumps pseudo-randomly with the sub-grid geometry, so
+      the RMS is a sample estimate, and full mode's twelve resolutions per octave (six until
+      2026-12-17) narrow its sampling spread by about 1/sqrt(2). The observed order between octaves
       is p = log2(RMS_k / RMS_k+1).
 
 Measured
@@ -57,15 +61,18 @@ TITLE = "Rotating disk in a periodic box: torque convergence and symmetric zero 
 SCENE = HERE / "disk_torque.toml"
 RESOLUTIONS = {"gate": [5, 10, 20], "full": [5, 10, 20, 40]}  # R / h, Bouzidi (doubling)
 OCTAVE_BASE = 6                                                  # simple bounce-back: N0
-OCTAVE_STEPS = [6, 7, 8, 9, 10, 11]                              # R / h = N0 2^k x step / 6
+OCTAVE_STEPS = {"gate": list(range(6, 12)), "full": list(range(12, 24))}  # R/h = N0 2^k m / M, M = len
 OCTAVES = {"gate": 2, "full": 3}
 FORCE_LIMIT = 1e-10
 ORDER_MIN = 1.0
 LABELS = {"bouzidi": "Bouzidi interpolated bounce-back", "simple": "simple bounce-back (Ladd)"}
 
 
-def octave_resolutions(k: int) -> list:
-    return [OCTAVE_BASE * 2**k * m // 6 for m in OCTAVE_STEPS]
+def octave_resolutions(k: int, mode: str) -> list:
+    """R/h of octave k: integers or halves; the box 8 R/h is then an even node count."""
+    steps = OCTAVE_STEPS[mode]
+    ns = [OCTAVE_BASE * 2**k * m / len(steps) for m in steps]
+    return [int(n) if float(n).is_integer() else n for n in ns]
 
 
 REFERENCE = {
@@ -85,9 +92,11 @@ def run_sequence(args, scheme: str, ns: list):
     """Steady torque |T| and net force |F| for each R/h; the runs."""
     runs, torque, force = [], [], []
     for n in ns:
-        every = 20 * n * n  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
+        every = int(20 * n * n)  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
+        nx = int(round(8 * n))
+        assert nx == 8 * n and nx % 2 == 0, n  # the disk centre on a cell centre of the lattice
         run = runner.run_scene(args.lbde, SCENE, args.work / scheme / f"N{n}",
-                               {"domain.nx": 8 * n, "coupling.bounce_back": scheme, "run.check_every": every,
+                               {"domain.nx": nx, "coupling.bounce_back": scheme, "run.check_every": every,
                                 "output.monitor_every": every}, threads=args.threads or 1, load_fields=False,
                                timeout_s=None)
         a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
@@ -105,7 +114,7 @@ def body(args):
     thick = sc["coupling"]["thickness"]
     t_ref = 4.0 * math.pi * rho * nu * omega * R**2 * thick  # unbounded cylinder, Batchelor (1967) 4.5
     ns_b = RESOLUTIONS[args.mode]
-    octaves = [octave_resolutions(k) for k in range(OCTAVES[args.mode])]
+    octaves = [octave_resolutions(k, args.mode) for k in range(OCTAVES[args.mode])]
     ns_s = [n for octave in octaves for n in octave]
     seq = {"bouzidi": (ns_b, *run_sequence(args, "bouzidi", ns_b)),
            "simple": (ns_s, *run_sequence(args, "simple", ns_s))}
@@ -137,12 +146,13 @@ def body(args):
             if scheme == "bouzidi":
                 x["order_of_changes"] = pair_b[i]
             else:
-                x["octave"] = i // len(OCTAVE_STEPS)
+                x["octave"] = i // len(OCTAVE_STEPS[args.mode])
             x.update({"|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"])})
             extras.append(x)
         rows = report.make_rows(ns, errors, runs, extras, with_orders=False)
         variants.append({"name": f"{LABELS[scheme]} (error: against the Bouzidi extrapolant)", "rows": rows})
-    octave_runs = [runs_s[k * len(OCTAVE_STEPS):(k + 1) * len(OCTAVE_STEPS)] for k in range(len(octaves))]
+    m = len(OCTAVE_STEPS[args.mode])
+    octave_runs = [runs_s[k * m:(k + 1) * m] for k in range(len(octaves))]
     octave_rows = [report.make_row(octaves[k][0], rms[k], oct_orders[k - 1] if k else None,
                                    **{"R/h range": f"{octaves[k][0]}..{octaves[k][-1]}",
                                       "max_error (envelope)": env[k],
@@ -150,7 +160,7 @@ def body(args):
                                       "wall_time_s": sum(r.summary["wall_time_s"] for r in octave_runs[k]),
                                       "mlups": None})
                    for k in range(len(octaves))]
-    variants.append({"name": "simple bounce-back: RMS error per octave (error: RMS over the octave's six "
+    variants.append({"name": "simple bounce-back: RMS error per octave (error: RMS over the octave's "
                      "resolutions; N: the octave's first R/h)", "rows": octave_rows})
     thr.append(th.at_least(f"{LABELS['bouzidi']}: observed order of the torque, R/h = {ns_b[-3]}..{ns_b[-1]}",
                            p_b, ORDER_MIN))

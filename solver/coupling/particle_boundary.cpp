@@ -124,20 +124,20 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   });
   // Each disk under the rows of its FB nodes (the rows of its links, in link order), for the
   // row-fused form; a counting sort by row, within a row in disk order.
+  const auto each_fb_row = [this](auto&& f) {  // f(disk, row) once per row of the disk's links
+    for (std::size_t d = 0; d < per_disk_.size(); ++d)
+      for (std::size_t l = 0; l < per_disk_[d].size(); ++l)
+        if (l == 0 || per_disk_[d][l].j != per_disk_[d][l - 1].j) f(d, std::size_t(per_disk_[d][l].j));
+  };
   fb_rows_.assign(per_disk_.size(), 0);
   row_start_.assign(std::size_t(ny) + 2, 0);
-  for (std::size_t d = 0; d < per_disk_.size(); ++d)
-    for (std::size_t l = 0; l < per_disk_[d].size(); ++l)
-      if (l == 0 || per_disk_[d][l].j != per_disk_[d][l - 1].j) {
-        ++fb_rows_[d];
-        ++row_start_[std::size_t(per_disk_[d][l].j) + 2];
-      }
+  each_fb_row([this](std::size_t d, std::size_t j) {
+    ++fb_rows_[d];
+    ++row_start_[j + 2];
+  });
   for (std::size_t j = 2; j < row_start_.size(); ++j) row_start_[j] += row_start_[j - 1];
   row_disks_.resize(row_start_.back());
-  for (std::size_t d = 0; d < per_disk_.size(); ++d)
-    for (std::size_t l = 0; l < per_disk_[d].size(); ++l)
-      if (l == 0 || per_disk_[d][l].j != per_disk_[d][l - 1].j)
-        row_disks_[row_start_[std::size_t(per_disk_[d][l].j) + 1]++] = std::uint32_t(d);
+  each_fb_row([this](std::size_t d, std::size_t j) { row_disks_[row_start_[j + 1]++] = std::uint32_t(d); });
   row_start_.pop_back();  // row j's disks now start at row_start_[j]
   if (scheme_ != BounceBack::bouzidi) return;
   for (std::size_t d = 0; d < per_disk_.size(); ++d) {
@@ -170,12 +170,22 @@ void ParticleBoundary::apply(const lb::Lattice&, double* fn, double, double) { e
 
 void ParticleBoundary::fill_ghosts(const lb::Lattice&, double* f, double, double) { exchange<true>(f); }
 
-void ParticleBoundary::begin_rows(const lb::Lattice&) {
+void ParticleBoundary::reset_sums() {
   const std::size_t nd = disks_.size();
   fx_.assign(nd, 0.0);
   fy_.assign(nd, 0.0);
   tq_.assign(nd, 0.0);
   mass_.assign(nd, 0.0);
+}
+
+void ParticleBoundary::sum_mass() {
+  double mass = 0.0;
+  for (std::size_t d = 0; d < mass_.size(); ++d) mass += mass_[d];  // disk order: deterministic
+  link_mass_ = mass;
+}
+
+void ParticleBoundary::begin_rows(const lb::Lattice&) {
+  reset_sums();
   pending_ = fb_rows_;
 }
 
@@ -206,20 +216,13 @@ void ParticleBoundary::exchange_rows(double* f, int j0, int j1) {
   if (timed && ran) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void ParticleBoundary::finish_rows(const lb::Lattice&) {
-  double mass = 0.0;
-  for (std::size_t d = 0; d < mass_.size(); ++d) mass += mass_[d];  // disk order: deterministic
-  link_mass_ = mass;
-}
+void ParticleBoundary::finish_rows(const lb::Lattice&) { sum_mass(); }
 
 template <bool Swapped>
 void ParticleBoundary::exchange(double* fn) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t nd = disks_.size();
-  fx_.assign(nd, 0.0);
-  fy_.assign(nd, 0.0);
-  tq_.assign(nd, 0.0);
-  mass_.assign(nd, 0.0);
+  reset_sums();
   // Links are grouped by disk and a disk's links run on one thread in a fixed order, so every sum
   // is the same whatever the thread count. No link writes what another reads: each writes the
   // population entering its FB node from its solid node, and links read FB nodes' post-collision
@@ -233,9 +236,7 @@ void ParticleBoundary::exchange(double* fn) {
     if (long(d) < ndisks)
       mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, fn) : exchange_disk<Swapped, false>(d, fn);
   }
-  double mass = 0.0;
-  for (std::size_t d = 0; d < nd; ++d) mass += mass_[d];  // disk order: deterministic
-  link_mass_ = mass;
+  sum_mass();
   apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -247,7 +248,7 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
   const std::size_t nl = hot_[d].size(), nn = nodes.size();
   double* rho = rho_.data() + node_offset_[d];
   // The disk's link records come from beyond the L2 cache (the sweep passed in between): ask for
-  // all their lines now, so that they arrive while pass 1 runs.
+  // all their lines at once, so that their misses overlap (and with pass 1, when it runs).
   for (std::size_t l = 0; l < nl; l += 64 / sizeof(HotLink)) __builtin_prefetch(links + l);
   // Pass 1 (without the fluid's density field): density of each FB node, the sum of its
   // post-collision populations f_m(x, t+) (after an even AA sweep in slot opp(m) of x, after a push

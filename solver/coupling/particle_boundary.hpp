@@ -88,6 +88,9 @@ class ParticleBoundary final : public lb::Boundary {
   // AA sweep (lb::StreamedLayout).
   template <bool Swapped>
   void exchange(double* f);
+  // Zero the per-disk sums before a step's links; the step's link mass from the per-disk masses.
+  void reset_sums();
+  void sum_mass();
   // The links of disk d (Interpolating: the bouzidi scheme); returns the fluid mass they added.
   template <bool Swapped, bool Interpolating>
   double exchange_disk(std::size_t d, double* f);

@@ -73,7 +73,7 @@ void Fluid::set_equilibrium(int i, int j, double rho, double ux, double uy) {
 
 void Fluid::step() {
   if (!in_place_) {
-    sweep_->run(lat_, pop_.cur_base(), pop_.next_base(), gx_, gy_, density_.empty() ? nullptr : density_.data());
+    sweep_->run(lat_, pop_.cur_base(), pop_.next_base(), gx_, gy_, density_out());
     for (const auto& b : boundaries_) b->apply(lat_, pop_.next_base(), gx_, gy_);
     pop_.swap();
   } else {
@@ -106,8 +106,7 @@ void Fluid::step_in_place(bool even) {
   const CollideStream::RowHook rows = [&](int j0, int j1) {
     for (Boundary* b : fused) b->apply_rows(lat_, f, even, j0, j1);
   };
-  sweep_->run_in_place(lat_, f, !even, gx_, gy_, fused.empty() ? nullptr : &rows,
-                       density_.empty() ? nullptr : density_.data());
+  sweep_->run_in_place(lat_, f, !even, gx_, gy_, fused.empty() ? nullptr : &rows, density_out());
   for (const auto& b : boundaries_) {
     if (row_fusion_ && b->fuses_rows())
       b->finish_rows(lat_);

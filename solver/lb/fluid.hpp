@@ -91,6 +91,7 @@ class Fluid {
   std::vector<std::unique_ptr<Boundary>> boundaries_;
   bool row_fusion_ = true;
   std::vector<double> density_;  // keep_density(): rho of each node at its last collision
+  double* density_out() { return density_.empty() ? nullptr : density_.data(); }  // for the sweep
   // Index of the post-stream population k of padded node p in the current array.
   std::size_t slot(int k, std::size_t p) const {
     return swapped_ ? SwappedLayout{lat_.padded_size(), lat_}.entering(k, p)

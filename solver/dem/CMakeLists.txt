@@ -7,6 +7,7 @@ add_library(lbde_dem STATIC
   engine.cpp
   integrator.cpp
   material.cpp
+  parallel.cpp
   particles.cpp
   state_io.cpp
 )

@@ -61,14 +61,14 @@ void CellList::concat(std::vector<std::uint64_t>& out) const {
   for (const auto& b : block_out_) out.insert(out.end(), b.begin(), b.end());
 }
 
-void CellList::disk_candidates(const Particles& p, double skin, int threads, std::vector<std::uint64_t>& out) {
+void CellList::disk_candidates(const Particles& p, double skin, detail::Workers* workers, std::vector<std::uint64_t>& out) {
   const std::size_t n = p.size();
   double rmax = 0.0;
   for (std::size_t i = 0; i < n; ++i)
     if (p.is_active(i)) rmax = std::max(rmax, p.radius[i]);
   build(p, 2.0 * rmax + skin);  // cell size >= max diameter + skin
   block_out_.resize(detail::block_count(n));
-  detail::for_blocks(n, threads, [&](std::size_t blk, std::size_t begin, std::size_t end) {
+  detail::for_blocks(n, workers, [&](std::size_t blk, std::size_t begin, std::size_t end) {
     auto& o = block_out_[blk];
     o.clear();
     for (std::size_t i = begin; i < end; ++i) {
@@ -93,11 +93,11 @@ void CellList::disk_candidates(const Particles& p, double skin, int threads, std
   concat(out);
 }
 
-void CellList::wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin, int threads,
+void CellList::wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin, detail::Workers* workers,
                                std::vector<std::uint64_t>& out) {
   const std::size_t n = p.size();
   block_out_.resize(detail::block_count(n));
-  detail::for_blocks(n, threads, [&](std::size_t blk, std::size_t begin, std::size_t end) {
+  detail::for_blocks(n, workers, [&](std::size_t blk, std::size_t begin, std::size_t end) {
     auto& o = block_out_[blk];
     o.clear();
     for (std::size_t i = begin; i < end; ++i) {

@@ -8,15 +8,19 @@
 
 namespace lbde::dem {
 
+namespace detail {
+class Workers;
+}
+
 class CellList {
  public:
   /// Sorted unique keys (i << 32 | j), i < j, of the active disk pairs with
   /// |x_j - x_i| < r_i + r_j + skin. The cell size is at least 2 r_max + skin.
-  void disk_candidates(const Particles& p, double skin, int threads, std::vector<std::uint64_t>& out);
+  void disk_candidates(const Particles& p, double skin, detail::Workers* workers, std::vector<std::uint64_t>& out);
 
   /// Sorted keys (disk << 32 | wall) of the active disks within r + skin of a wall's line
   /// (or behind it).
-  void wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin, int threads,
+  void wall_candidates(const Particles& p, const std::vector<Wall>& walls, double skin, detail::Workers* workers,
                        std::vector<std::uint64_t>& out);
 
   double cell_size() const { return h_; }

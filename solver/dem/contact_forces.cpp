@@ -60,7 +60,7 @@ PairPassResult disk_pair_forces(const Particles& p, PairTable& t, const LawConst
   PairPassResult* const results = scratch.data();
   const LawConstants law = L;
   const PairPassSettings set = s;
-  detail::for_blocks(n, s.threads, [=](std::size_t blk, std::size_t begin, std::size_t end) {
+  detail::for_blocks(n, s.workers, [=](std::size_t blk, std::size_t begin, std::size_t end) {
     PairPassResult res;
     for (std::size_t k = begin; k < end; ++k) {
       std::uint8_t fl = tfl[k];
@@ -147,7 +147,7 @@ PairPassResult wall_pair_forces(const Particles& p, const std::vector<Wall>& wal
   prepare_kicks(kicks, detail::block_count(n));
   const std::vector<double>& pvx = s.advance ? p.pred_vx : p.vx;  // dashpot velocities, as the disk pass
   const std::vector<double>& pvy = s.advance ? p.pred_vy : p.vy;
-  detail::for_blocks(n, s.threads, [&](std::size_t blk, std::size_t begin, std::size_t end) {
+  detail::for_blocks(n, s.workers, [&](std::size_t blk, std::size_t begin, std::size_t end) {
     PairPassResult res;
     for (std::size_t k = begin; k < end; ++k) {
       std::uint8_t fl = t.flags[k];

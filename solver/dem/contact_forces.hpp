@@ -11,6 +11,10 @@
 
 namespace lbde::dem {
 
+namespace detail {
+class Workers;
+}
+
 /// Kick-only normal force of a row: the dashpot impulse of a step in which an unbonded contact
 /// started or ended (contact_law.hpp, dashpot_transition_factor), applied in the second half kick
 /// of that step only and not stored as a load.
@@ -36,7 +40,7 @@ struct PairPassSettings {
   bool advance = true;            ///< false: re-evaluate at fixed time (no shear increment, no energy)
   bool dashpot = false;           ///< normal dashpot on (predicted v(n+1) when advancing, present v at fixed time)
   double overlap_limit = 0.5;     ///< divergence limit on overlap / smaller radius
-  int threads = 1;
+  detail::Workers* workers = nullptr;  ///< the engine's threads; nullptr: the calling thread
 };
 
 /// Disk-disk rows; writes slots [0, t.size()) of out, and the kick-only forces of advancing

@@ -45,6 +45,7 @@ Engine::Engine(const MaterialParams& material, const EngineOptions& options)
                                 ", max_overlap_ratio = " + fmt(d.max_overlap_ratio) +
                                 ", max_energy_growth = " + fmt(d.max_energy_growth));
   threads_ = detail::effective_threads(opt_.num_threads);
+  workers_ = detail::WorkersHandle(threads_);
 }
 
 void Engine::check_index(std::size_t i) const {
@@ -263,10 +264,10 @@ void Engine::set_material(const MaterialParams& m) {
 double Engine::skin() const { return opt_.verlet_skin > 0.0 ? opt_.verlet_skin : 0.2 * r_max_; }
 
 void Engine::ensure_neighbours(double skin_build) {
-  cells_.disk_candidates(p_, skin_build, threads_, candidates_);
+  cells_.disk_candidates(p_, skin_build, workers_.get(), candidates_);
   merge_pairs(disk_pairs_, candidates_, p_.motion, true, merge_tmp_, broken_disk_);
   std::swap(disk_pairs_, merge_tmp_);
-  cells_.wall_candidates(p_, walls_, skin_build, threads_, candidates_);
+  cells_.wall_candidates(p_, walls_, skin_build, workers_.get(), candidates_);
   merge_pairs(wall_pairs_, candidates_, p_.motion, false, merge_tmp_, broken_wall_);
   std::swap(wall_pairs_, merge_tmp_);
   incidence_.build(p_.size(), disk_pairs_, wall_pairs_);
@@ -443,7 +444,7 @@ void Engine::evaluate_loads(double dt, bool advance) {
   ps.advance = advance;
   ps.dashpot = dashpot;
   ps.overlap_limit = opt_.divergence.max_overlap_ratio;
-  ps.threads = threads_;
+  ps.workers = workers_.get();
   const PairPassResult rd = disk_pair_forces(p_, disk_pairs_, law_, ps, out_, pair_scratch_, kick_disk_);
   const PairPassResult rw =
       wall_pair_forces(p_, walls_, wall_pairs_, law_, ps, out_, disk_pairs_.size(), pair_scratch_, kick_wall_);
@@ -462,7 +463,7 @@ void Engine::evaluate_loads(double dt, bool advance) {
   ks.alpha = material_.local_damping;
   ks.kick = advance;
   ks.disp_limit = opt_.divergence.max_step_displacement_ratio;
-  ks.threads = threads_;
+  ks.workers = workers_.get();
   KickResult kr = gather_and_kick(p_, incidence_, out_, ks, kick_scratch_);
   if (advance && rd.kick_only + rw.kick_only > 0) apply_kick_only(dt, kr);
   std::fill(wall_fx_.begin(), wall_fx_.end(), 0.0);
@@ -584,9 +585,9 @@ Engine::ContactView Engine::contact_view(ContactPreview& tmp) const {
     CellList cells;
     std::vector<std::uint64_t> cand;
     BrokenRegistry discard;  // merge_pairs records dropped broken pairs; the engine's registry stays as it is
-    cells.disk_candidates(p_, skin(), threads_, cand);
+    cells.disk_candidates(p_, skin(), workers_.get(), cand);
     merge_pairs(disk_pairs_, cand, p_.motion, true, tmp.disk, discard);
-    cells.wall_candidates(p_, walls_, skin(), threads_, cand);
+    cells.wall_candidates(p_, walls_, skin(), workers_.get(), cand);
     merge_pairs(wall_pairs_, cand, p_.motion, false, tmp.wall, discard);
   } else {
     tmp.disk = disk_pairs_;
@@ -598,7 +599,7 @@ Engine::ContactView Engine::contact_view(ContactPreview& tmp) const {
   ps.advance = false;
   ps.dashpot = law_.two_zeta > 0.0;
   ps.overlap_limit = opt_.divergence.max_overlap_ratio;
-  ps.threads = threads_;
+  ps.workers = workers_.get();
   std::vector<PairPassResult> scratch;
   KickOnlyBlocks kicks;
   disk_pair_forces(p_, tmp.disk, law_, ps, tmp.out, scratch, kicks);
@@ -619,6 +620,10 @@ void Engine::rebase_energy() {
 }
 
 void Engine::step(double dt, bool force) {
+  workers_->session(p_.size(), [&] { advance(dt, force); });  // in run's session already: called directly
+}
+
+void Engine::advance(double dt, bool force) {
   if (diverged_) throw std::logic_error("dem: the engine diverged at step " + std::to_string(steps_) +
                                         "; it keeps that state for inspection and cannot step further");
   if (!(dt > 0.0) || !std::isfinite(dt)) {
@@ -638,7 +643,7 @@ void Engine::step(double dt, bool force) {
   ds.gy = gy_;
   ds.predict = law_.two_zeta > 0.0;
   ds.local_damping = material_.local_damping > 0.0;
-  ds.threads = threads_;
+  ds.workers = workers_.get();
   const DriftResult dr = drift(p_, ds, drift_scratch_);
   acc_.dissipated_local_damping += dr.dissipated_local;
   acc_.work_boundaries += dr.work_boundary;
@@ -691,7 +696,10 @@ void Engine::step(double dt, bool force) {
 }
 
 void Engine::run(long n, double dt, bool force) {
-  for (long s = 0; s < n; ++s) step(dt, force);
+  // one session: the passes of all n steps are shared without a fork and join each (parallel.hpp)
+  workers_->session(p_.size(), [&] {
+    for (long s = 0; s < n; ++s) advance(dt, force);
+  });
 }
 
 // ---- output ---------------------------------------------------------------------------------

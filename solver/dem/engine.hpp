@@ -20,6 +20,7 @@
 #include "dem/material.hpp"
 #include "dem/particles.hpp"
 #include "dem/wall.hpp"
+#include "dem/workers_handle.hpp"
 
 namespace lbde::dem {
 
@@ -144,6 +145,8 @@ class Engine {
   /// One step of dt [s]. Throws TimeStepTooLarge if dt > safety * dt_crit and !force, and
   /// DivergenceError if the state becomes non-finite or runs away.
   void step(double dt, bool force = false);
+  /// n steps of dt [s] (as n calls of step, same results); with several threads the steps run in
+  /// one parallel region, so each pass costs a round trip between the threads, not a fork and join.
   void run(long n, double dt, bool force = false);
   static SubcyclePlan plan_subcycles(double dt_outer, double dt_max);
   double time() const { return time_; }
@@ -228,6 +231,7 @@ class Engine {
   double skin() const;
   void check_dt(double dt, bool force);
   void check_pass(const PairPassResult& r, bool walls, const char* phase);
+  void advance(double dt, bool force);  // one step, on the calling thread of a session
   struct Named {  // a disk or contact named in a DivergenceError
     std::string text;
     std::int64_t index = -1, other = -1;
@@ -242,6 +246,7 @@ class Engine {
   LawConstants law_;
   EngineOptions opt_;
   int threads_ = 1;
+  detail::WorkersHandle workers_;  // the threads of the passes (dem/parallel.hpp)
   Particles p_;
   std::vector<Wall> walls_;
   std::vector<double> wall_fx_, wall_fy_, wall_ref_;  // wall_ref_: normal offset at last rebuild

@@ -57,7 +57,7 @@ DriftResult drift(Particles& p, const DriftSettings& s, std::vector<DriftResult>
   double* __restrict pvx = p.pred_vx.data();
   double* __restrict pvy = p.pred_vy.data();
   DriftResult* const results = scratch.data();
-  detail::for_blocks(n, s.threads, [=](std::size_t blk, std::size_t begin, std::size_t end) {
+  detail::for_blocks(n, s.workers, [=](std::size_t blk, std::size_t begin, std::size_t end) {
     double wb = 0.0, dl = 0.0, mv2 = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
       const auto m = static_cast<Motion>(motion[i]);
@@ -137,7 +137,7 @@ KickResult gather_and_kick(Particles& p, const Incidence& inc, const ContactOutp
   const bool kick = s.kick;
   KickResult* const results = scratch.data();
   // pointers captured by value: keeps them in registers in the OpenMP-outlined loop
-  detail::for_blocks(n, s.threads, [=](std::size_t blk, std::size_t begin, std::size_t end) {
+  detail::for_blocks(n, s.workers, [=](std::size_t blk, std::size_t begin, std::size_t end) {
     KickResult res;
     double ket = 0.0, ker = 0.0, dl = 0.0, wb = 0.0, wg = 0.0, we = 0.0;
     for (std::size_t i = begin; i < end; ++i) {

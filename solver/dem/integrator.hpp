@@ -10,11 +10,15 @@
 
 namespace lbde::dem {
 
+namespace detail {
+class Workers;
+}
+
 struct DriftSettings {
   double dt = 0.0, gx = 0.0, gy = 0.0;
   bool predict = false;  ///< compute pred_v = v(n) + a(n) dt, the end-of-step velocity estimate for dashpots
   bool local_damping = false;  ///< book the work of the local-damping part of F(n)
-  int threads = 1;
+  detail::Workers* workers = nullptr;  ///< the engine's threads; nullptr: the calling thread
 };
 
 struct DriftResult {
@@ -32,7 +36,7 @@ struct KickSettings {
   double alpha = 0.0;          ///< Cundall local damping coefficient
   bool kick = true;            ///< false: only gather the loads (re-evaluation at fixed time)
   double disp_limit = 0.5;     ///< divergence limit: |v| dt <= disp_limit r, |omega| dt <= disp_limit
-  int threads = 1;
+  detail::Workers* workers = nullptr;  ///< the engine's threads; nullptr: the calling thread
 };
 
 struct KickResult {

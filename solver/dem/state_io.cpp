@@ -357,6 +357,7 @@ void Engine::load_state(std::istream& is) {
   fresh.law_ = LawConstants::from(fresh.material_);
   fresh.incidence_.build(n, fresh.disk_pairs_, fresh.wall_pairs_);
   fresh.threads_ = threads_;
+  fresh.workers_ = detail::WorkersHandle(threads_);
   *this = std::move(fresh);
 }
 

@@ -1,0 +1,117 @@
+#include "dem/parallel.hpp"
+
+#include "dem/workers_handle.hpp"
+
+#include <thread>
+#include <utility>
+
+namespace lbde::dem::detail {
+
+namespace {
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+/// Spins until pred() holds; yields the core now and then, so that a waiting thread does not
+/// starve a descheduled partner on an oversubscribed machine.
+template <class Pred>
+void spin_until(Pred pred) {
+  for (unsigned k = 1; !pred(); ++k) {
+    cpu_relax();
+    if ((k & 0x3fffu) == 0) std::this_thread::yield();
+  }
+}
+
+}  // namespace
+
+void Workers::run_share(int rank) {
+  // contiguous shares in rank order, as OpenMP's static schedule: a thread keeps the same disks
+  // from pass to pass (their data stay in its cache)
+  const std::size_t nb = block_count(n_);
+  const std::size_t per = (nb + static_cast<std::size_t>(team_) - 1) / static_cast<std::size_t>(team_);
+  const std::size_t b0 = std::min(nb, per * static_cast<std::size_t>(rank)), b1 = std::min(nb, b0 + per);
+  for (std::size_t b = b0; b < b1; ++b) body_(ctx_, b, b * kBlock, std::min(n_, (b + 1) * kBlock));
+}
+
+void Workers::post(BlockThunk body, void* ctx, std::size_t n) {
+  body_ = body;
+  ctx_ = ctx;
+  n_ = n;
+  done_.store(0, std::memory_order_relaxed);  // every thread reported the previous pass
+  epoch_.fetch_add(1, std::memory_order_release);
+  std::exception_ptr mine;
+  try {
+    run_share(0);
+  } catch (...) {
+    mine = std::current_exception();
+  }
+  const int others = team_ - 1;
+  spin_until([&] { return done_.load(std::memory_order_acquire) == others; });  // the pass ends on every thread
+  if (mine) std::rethrow_exception(mine);
+  if (worker_error_) std::rethrow_exception(std::exchange(worker_error_, nullptr));
+}
+
+void Workers::serve(int rank, std::uint64_t seen) {
+  for (;;) {
+    spin_until([&] { return epoch_.load(std::memory_order_acquire) != seen; });
+    seen = epoch_.load(std::memory_order_acquire);
+    if (!body_) return;  // the session ended
+    try {
+      run_share(rank);
+    } catch (...) {
+#ifdef _OPENMP
+#pragma omp critical(lbde_dem_workers_error)
+#endif
+      if (!worker_error_) worker_error_ = std::current_exception();
+    }
+    done_.fetch_add(1, std::memory_order_release);
+  }
+}
+
+void Workers::run_session(Thunk f, void* ctx) {
+  std::exception_ptr error;
+  const std::uint64_t start = epoch_.load(std::memory_order_relaxed);
+#ifdef _OPENMP
+#pragma omp parallel num_threads(threads_)
+#endif
+  {
+#ifdef _OPENMP
+    const int rank = omp_get_thread_num();
+#else
+    const int rank = 0;
+#endif
+    if (rank == 0) {
+#ifdef _OPENMP
+      team_ = omp_get_num_threads();
+#endif
+      try {
+        f(ctx);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      if (team_ > 1) {  // end of session: an empty pass
+        body_ = nullptr;
+        epoch_.fetch_add(1, std::memory_order_release);
+      }
+      team_ = 1;
+    } else {
+      serve(rank, start);  // `start`, read before the region: a pass posted before this thread arrives is not missed
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+WorkersHandle::WorkersHandle(int threads) : w_(std::make_unique<Workers>(threads)) {}
+WorkersHandle::~WorkersHandle() = default;
+WorkersHandle::WorkersHandle(const WorkersHandle& o) : w_(std::make_unique<Workers>(o.w_ ? o.w_->threads() : 1)) {}
+WorkersHandle& WorkersHandle::operator=(const WorkersHandle& o) {
+  if (this != &o) w_ = std::make_unique<Workers>(o.w_ ? o.w_->threads() : 1);
+  return *this;
+}
+WorkersHandle::WorkersHandle(WorkersHandle&&) noexcept = default;
+WorkersHandle& WorkersHandle::operator=(WorkersHandle&&) noexcept = default;
+
+}  // namespace lbde::dem::detail

@@ -47,9 +47,11 @@ void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
   auto& out = per_disk_[d];
   auto& nodes = nodes_[d];
   auto& hot = hot_[d];
+  auto& rows = link_rows_[d];
   out.clear();
   nodes.clear();
   hot.clear();
+  rows.clear();
   q_[d].clear();
   const SolidMap::Box& b = map_.box(d);
   if (b.i0 > b.i1 || b.j0 > b.j1) return;
@@ -68,6 +70,7 @@ void ParticleBoundary::scan_disk(const lb::Lattice& lat, std::size_t d) {
         const bool second = fi >= 0 && fj >= 0 && fi < nx && fj < ny && !map_.solid(fi, fj);
         const std::size_t p = lat.index(i, j);
         if (nodes.empty() || nodes.back() != p) nodes.push_back(p);
+        if (rows.empty() || rows.back() != j) rows.push_back(j);  // links come row by row
         out.push_back({p, i, j, k, std::int32_t(d), 0.5, false, second, std::uint32_t(nodes.size() - 1)});
         const std::size_t n = lat.padded_size();
         const std::size_t a = std::size_t(D2Q9::opp[k]) * n + p, b = std::size_t(k) * n + p + lat.shift(k);
@@ -88,6 +91,7 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
     per_disk_.assign(nd, {});
     nodes_.assign(nd, {});
     hot_.assign(nd, {});
+    link_rows_.assign(nd, {});
     q_.assign(nd, {});
     for (std::size_t d = 0; d < nd; ++d) scan_disk(lat, d);
   } else {
@@ -125,9 +129,8 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   // Each disk under the rows of its FB nodes (the rows of its links, in link order), for the
   // row-fused form; a counting sort by row, within a row in disk order.
   const auto each_fb_row = [this](auto&& f) {  // f(disk, row) once per row of the disk's links
-    for (std::size_t d = 0; d < per_disk_.size(); ++d)
-      for (std::size_t l = 0; l < per_disk_[d].size(); ++l)
-        if (l == 0 || per_disk_[d][l].j != per_disk_[d][l - 1].j) f(d, std::size_t(per_disk_[d][l].j));
+    for (std::size_t d = 0; d < link_rows_.size(); ++d)
+      for (const int j : link_rows_[d]) f(d, std::size_t(j));
   };
   fb_rows_.assign(per_disk_.size(), 0);
   row_start_.assign(std::size_t(ny) + 2, 0);
@@ -207,7 +210,14 @@ void ParticleBoundary::exchange_rows(double* f, int j0, int j1) {
     for (std::size_t s = row_start_[j]; s < row_start_[j + 1]; ++s) {
       const std::size_t d = row_disks_[s];
       // The thread that hands over a disk's last FB row runs its links (once: the counter).
-      if (std::atomic_ref<int>(pending_[d]).fetch_sub(1, std::memory_order_acq_rel) == 1 && d < nd) {
+      const int left = std::atomic_ref<int>(pending_[d]).fetch_sub(1, std::memory_order_acq_rel);
+      if (left == 2 && d < nd) {
+        // one FB row to go: the disk's links run within about a row's sweep; fetch their records
+        // into L2 now, so that the misses overlap with the sweep of that row
+        const HotLink* links = hot_[d].data();
+        for (std::size_t l = 0; l < hot_[d].size(); l += 64 / sizeof(HotLink)) __builtin_prefetch(links + l, 0, 2);
+      }
+      if (left == 1 && d < nd) {
         if (timed && !ran) t0 = std::chrono::steady_clock::now();
         ran = true;
         mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, f) : exchange_disk<Swapped, false>(d, f);

@@ -125,6 +125,7 @@ class ParticleBoundary final : public lb::Boundary {
   // each disk's number of FB rows, and per step the rows still to come before its links can run.
   std::vector<std::uint32_t> row_disks_;
   std::vector<std::size_t> row_start_;
+  std::vector<std::vector<int>> link_rows_;  // per disk, the rows of its links in link order (the scan's)
   std::vector<int> fb_rows_, pending_;
   template <bool Swapped>
   void exchange_rows(double* f, int j0, int j1);

@@ -287,7 +287,10 @@ void register_scenes(const Settings& s) {
         if (name == "het") key.append("/").append(std::to_string(th));
         // Lattice nodes of each scene (full sizes: channel 4096 x 1024, drag 4400 x 820, HET 600 x 200).
         const double cells = s.smoke ? 1e4 : name == "channel" ? 4194304.0 : name == "drag" ? 3608000.0 : 120000.0;
-        const Timing t = s.smoke ? Timing{1, 2} : Timing{15, iterations_for(cells, 5e7, 0.03)};
+        // 40 repetitions of ~30 ms: the cache-resident HET-like scene is the most exposed to another
+        // tenant's bursts (its step time varied 2x between runs a minute apart), so its best
+        // repetition needs samples spread over more than a second.
+        const Timing t = s.smoke ? Timing{1, 2} : Timing{40, iterations_for(cells, 5e7, 0.03)};
         add(split ? "scene_split" : "scene", {{"scene", name}, {"threads", th}}, t, [=](benchmark::State& st) {
           auto& c = g_cache.get<SceneAndSplit>(key, [&] {
             auto p = std::make_unique<SceneAndSplit>();

@@ -31,7 +31,7 @@ Derived quantities (each with its source)
     Disk-steps per second = disks x DE steps / wall time; cost per disk-step = its inverse.
 
 Noise
-    The machine is shared. Every measurement is repeated (full: 5-7 repetitions) and the best
+    The machine is shared. Every measurement is repeated (full: 10 to 40 repetitions) and the best
     (shortest) repetition is reported, with the median, the spread between them, the 1-minute
     load average at each repetition and the CPU share = process CPU time / (threads x wall time)
     of the best repetition (1 when the process had its cores all the time).

@@ -126,22 +126,20 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
     const SolidMap::Box &ba = map_.box(a), &bb = map_.box(b);
     return ba.j0 != bb.j0 ? ba.j0 < bb.j0 : ba.i0 != bb.i0 ? ba.i0 < bb.i0 : a < b;
   });
-  // Each disk under the rows of its FB nodes (the rows of its links, in link order), for the
-  // row-fused form; a counting sort by row, within a row in disk order.
-  const auto each_fb_row = [this](auto&& f) {  // f(disk, row) once per row of the disk's links
+  // Each disk with links under the last row of its FB nodes, for the row-fused form; a counting
+  // sort by row, within a row in disk order.
+  const auto each_last_row = [this](auto&& f) {  // f(disk, row)
     for (std::size_t d = 0; d < link_rows_.size(); ++d)
-      for (const int j : link_rows_[d]) f(d, std::size_t(j));
+      if (!link_rows_[d].empty()) f(d, std::size_t(link_rows_[d].back()));
   };
-  fb_rows_.assign(per_disk_.size(), 0);
   row_start_.assign(std::size_t(ny) + 2, 0);
-  each_fb_row([this](std::size_t d, std::size_t j) {
-    ++fb_rows_[d];
-    ++row_start_[j + 2];
-  });
+  each_last_row([this](std::size_t, std::size_t j) { ++row_start_[j + 2]; });
   for (std::size_t j = 2; j < row_start_.size(); ++j) row_start_[j] += row_start_[j - 1];
   row_disks_.resize(row_start_.back());
-  each_fb_row([this](std::size_t d, std::size_t j) { row_disks_[row_start_[j + 1]++] = std::uint32_t(d); });
+  each_last_row([this](std::size_t d, std::size_t j) { row_disks_[row_start_[j + 1]++] = std::uint32_t(d); });
   row_start_.pop_back();  // row j's disks now start at row_start_[j]
+  handed_.assign(std::size_t(ny), epoch_);
+  ran_.assign(per_disk_.size(), epoch_);
   if (scheme_ != BounceBack::bouzidi) return;
   for (std::size_t d = 0; d < per_disk_.size(); ++d) {
     q_[d].resize(per_disk_[d].size());
@@ -189,7 +187,12 @@ void ParticleBoundary::sum_mass() {
 
 void ParticleBoundary::begin_rows(const lb::Lattice&) {
   reset_sums();
-  pending_ = fb_rows_;
+  ++epoch_;  // rows and disks marked with an older epoch are not handed over / not run this sweep
+  if (epoch_ == 0) {  // wrapped: no stale mark may equal the new epoch
+    std::fill(handed_.begin(), handed_.end(), 0u);
+    std::fill(ran_.begin(), ran_.end(), 0u);
+    epoch_ = 1;
+  }
 }
 
 void ParticleBoundary::apply_rows(const lb::Lattice&, double* f, bool swapped, int j0, int j1) {
@@ -197,36 +200,53 @@ void ParticleBoundary::apply_rows(const lb::Lattice&, double* f, bool swapped, i
 }
 
 template <bool Swapped>
+void ParticleBoundary::run_disk(std::size_t d, double* f) {
+  mass_[d] = scheme_ == BounceBack::bouzidi ? exchange_disk<Swapped, true>(d, f) : exchange_disk<Swapped, false>(d, f);
+}
+
+template <bool Swapped>
 void ParticleBoundary::exchange_rows(double* f, int j0, int j1) {
-  if (row_start_.empty() || pending_.size() != per_disk_.size()) return;  // no links found yet
+  if (row_start_.empty() || ran_.size() != per_disk_.size()) return;  // no links found yet
   const std::size_t nd = std::min(per_disk_.size(), disks_.size());
   const std::size_t rows = row_start_.size() - 1;
-  const bool bouzidi = scheme_ == BounceBack::bouzidi;
   // The first thread's time in the links, taken only around rows where a disk's links run.
   const bool timed = omp_get_thread_num() == 0;
   std::chrono::steady_clock::time_point t0{};
   bool ran = false;
-  for (std::size_t j = std::size_t(j0); j < std::size_t(j1) && j < rows; ++j)
+  for (std::size_t j = std::size_t(j0); j < std::size_t(j1) && j < rows; ++j) {
+    // Row j and the rows next to it are swept: publish it (release: the sweep's writes of those
+    // rows are visible to whichever thread sees the mark).
+    std::atomic_ref<std::uint32_t>(handed_[j]).store(epoch_, std::memory_order_release);
+    // A disk whose last FB row this is runs now if its other FB rows were handed over already (the
+    // common case: one thread hands its rows in increasing order); otherwise after the sweep
+    // (finish_rows). Only this thread decides for it: no counter, no read-modify-write.
     for (std::size_t s = row_start_[j]; s < row_start_[j + 1]; ++s) {
       const std::size_t d = row_disks_[s];
-      // The thread that hands over a disk's last FB row runs its links (once: the counter).
-      const int left = std::atomic_ref<int>(pending_[d]).fetch_sub(1, std::memory_order_acq_rel);
-      if (left == 2 && d < nd) {
-        // one FB row to go: the disk's links run within about a row's sweep; fetch their records
-        // into L2 now, so that the misses overlap with the sweep of that row
-        const HotLink* links = hot_[d].data();
-        for (std::size_t l = 0; l < hot_[d].size(); l += 64 / sizeof(HotLink)) __builtin_prefetch(links + l, 0, 2);
-      }
-      if (left == 1 && d < nd) {
-        if (timed && !ran) t0 = std::chrono::steady_clock::now();
-        ran = true;
-        mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, f) : exchange_disk<Swapped, false>(d, f);
-      }
+      if (d >= nd) continue;
+      bool ready = true;
+      for (int r = link_rows_[d].front(); r < int(j) && ready; ++r)
+        ready = std::atomic_ref<std::uint32_t>(handed_[std::size_t(r)]).load(std::memory_order_acquire) == epoch_;
+      if (!ready) continue;
+      if (timed && !ran) t0 = std::chrono::steady_clock::now();
+      ran = true;
+      run_disk<Swapped>(d, f);
+      ran_[d] = epoch_;  // read after the sweep's barrier only
     }
+  }
   if (timed && ran) apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void ParticleBoundary::finish_rows(const lb::Lattice&) { sum_mass(); }
+void ParticleBoundary::finish_rows(const lb::Lattice&, double* f, bool swapped) {
+  // The disks whose FB rows were not all handed over when their last one was (rows next to another
+  // thread's block): every row is swept now. Their links touch populations no other disk's do, so
+  // running them later changes no bit.
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t nd = std::min(per_disk_.size(), disks_.size());
+  for (std::size_t d = 0; d < nd && d < ran_.size(); ++d)
+    if (!link_rows_[d].empty() && ran_[d] != epoch_) swapped ? run_disk<true>(d, f) : run_disk<false>(d, f);
+  apply_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum_mass();
+}
 
 template <bool Swapped>
 void ParticleBoundary::exchange(double* fn) {
@@ -243,6 +263,11 @@ void ParticleBoundary::exchange(double* fn) {
 #pragma omp parallel for schedule(static) if (threaded)
   for (long n = 0; n < long(order_.size()); ++n) {
     const std::size_t d = order_[std::size_t(n)];
+    if (n + 1 < long(order_.size()) && long(order_[std::size_t(n) + 1]) < ndisks) {
+      // the next disk's records into L2 while this disk's links run (their misses overlap)
+      const auto& next = hot_[order_[std::size_t(n) + 1]];
+      for (std::size_t l = 0; l < next.size(); l += 64 / sizeof(HotLink)) __builtin_prefetch(next.data() + l, 0, 2);
+    }
     if (long(d) < ndisks)
       mass_[d] = bouzidi ? exchange_disk<Swapped, true>(d, fn) : exchange_disk<Swapped, false>(d, fn);
   }

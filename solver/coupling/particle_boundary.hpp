@@ -56,7 +56,7 @@ class ParticleBoundary final : public lb::Boundary {
   bool fuses_rows() const override { return true; }
   void begin_rows(const lb::Lattice& lat) override;
   void apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) override;
-  void finish_rows(const lb::Lattice& lat) override;
+  void finish_rows(const lb::Lattice& lat, double* f, bool swapped) override;
   lb::BoundaryStage stage() const override { return lb::BoundaryStage::Wall; }
   std::string describe() const override;
 
@@ -121,14 +121,18 @@ class ParticleBoundary final : public lb::Boundary {
   std::vector<double> rho_;                          // scratch: density of each disk's FB nodes
   std::vector<std::uint32_t> order_;                 // disks in row order of their boxes (cache reuse)
   std::vector<double> mass_;                         // scratch: link mass per disk
-  // Row-fused form: the disks with FB nodes in each row (row j's: [row_start_[j], row_start_[j + 1])),
-  // each disk's number of FB rows, and per step the rows still to come before its links can run.
+  // Row-fused form: each disk under the last row of its FB nodes (row j's disks:
+  // [row_start_[j], row_start_[j + 1])); per step, the sweep's epoch in each handed-over row and in
+  // each disk whose links ran inside the sweep (no read-modify-write: plain release stores).
   std::vector<std::uint32_t> row_disks_;
   std::vector<std::size_t> row_start_;
   std::vector<std::vector<int>> link_rows_;  // per disk, the rows of its links in link order (the scan's)
-  std::vector<int> fb_rows_, pending_;
+  std::vector<std::uint32_t> handed_, ran_;
+  std::uint32_t epoch_ = 0;
   template <bool Swapped>
   void exchange_rows(double* f, int j0, int j1);
+  template <bool Swapped>
+  void run_disk(std::size_t d, double* f);
   std::size_t n_ = 0;                       // padded lattice size (component stride)
   std::ptrdiff_t shift_[lb::D2Q9::Q] = {};  // index shift of each direction
   std::size_t fallbacks_ = 0;

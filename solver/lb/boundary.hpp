@@ -36,7 +36,7 @@ class Boundary {
   virtual bool fuses_rows() const { return false; }
   virtual void begin_rows(const Lattice& lat);
   virtual void apply_rows(const Lattice& lat, double* f, bool swapped, int j0, int j1);
-  virtual void finish_rows(const Lattice& lat);
+  virtual void finish_rows(const Lattice& lat, double* f, bool swapped);
   virtual BoundaryStage stage() const = 0;
   virtual std::string describe() const = 0;
 };
@@ -44,6 +44,6 @@ class Boundary {
 inline void Boundary::fill_ghosts(const Lattice&, double*, double, double) {}
 inline void Boundary::begin_rows(const Lattice&) {}
 inline void Boundary::apply_rows(const Lattice&, double*, bool, int, int) {}
-inline void Boundary::finish_rows(const Lattice&) {}
+inline void Boundary::finish_rows(const Lattice&, double*, bool) {}
 
 }  // namespace lbde::lb

@@ -109,7 +109,7 @@ void Fluid::step_in_place(bool even) {
   sweep_->run_in_place(lat_, f, !even, gx_, gy_, fused.empty() ? nullptr : &rows, density_out());
   for (const auto& b : boundaries_) {
     if (row_fusion_ && b->fuses_rows())
-      b->finish_rows(lat_);
+      b->finish_rows(lat_, f, even);
     else if (even)
       b->fill_ghosts(lat_, f, gx_, gy_);
     else

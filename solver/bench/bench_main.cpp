@@ -226,10 +226,12 @@ lb::SweepTraffic traffic_of(const lb::Fluid& f) {
 }
 
 void lattice_benchmark(const std::string& group, const std::vector<int>& threads, const std::string& kernel,
-                       const Scheme& scheme, int n, const Timing& t, KernelIsa isa = KernelIsa::automatic) {
+                       const Scheme& scheme, int n, const Timing& t, KernelIsa isa = KernelIsa::automatic,
+                       const char* pass = nullptr) {
   for (const int th : threads) {
     json params = {{"kernel", kernel}, {"store", scheme.name}, {"n", n}, {"threads", th}};
     if (group == "isa") params["isa"] = isa == KernelIsa::baseline ? "baseline" : "automatic";
+    if (pass) params["pass"] = pass;
     add(group, params, t,
         [=](benchmark::State& st) {
           std::string key = "periodic/" + kernel + "/" + scheme.name + "/" + std::to_string(n);
@@ -253,12 +255,23 @@ void lattice_benchmark(const std::string& group, const std::vector<int>& threads
   }
 }
 
-void register_lattices(const Settings& s) {
+// The periodic kernels, the scenes and the DEM, whose ratios and rates the targets take, are
+// registered twice (pass "first" and "last", in full mode), around the size sweep: each figure is
+// the best over both passes, so that one busy spell of the shared machine does not set it.
+const std::vector<const char*>& passes(const Settings& s) {
+  static const std::vector<const char*> one{"first"}, two{"first", "last"};
+  return s.smoke ? one : two;
+}
+
+void register_periodic(const Settings& s, const char* pass) {
   const int n = s.smoke ? 128 : 2048;
-  const Timing t = lattice_timing(s, double(n) * n, 20);
+  const Timing t = lattice_timing(s, double(n) * n, 10);
   for (const char* kernel : {"bgk", "trt"})
     for (const Scheme& m : {kInPlace, kOrdinary, kStreaming, kAutomatic})
-      lattice_benchmark("periodic", thread_counts(s), kernel, m, n, t);
+      lattice_benchmark("periodic", thread_counts(s), kernel, m, n, t, KernelIsa::automatic, pass);
+}
+
+void register_lattices(const Settings& s) {
   const std::vector<int> sizes = s.smoke ? std::vector<int>{32, 64}
                                          : std::vector<int>{64, 128, 256, 362, 512, 724, 1024, 1448, 2048, 2896, 4096};
   for (const int size : sizes)
@@ -278,7 +291,7 @@ std::unique_ptr<bench::Scene> build_scene(const std::string& name, const Setting
   return s.smoke ? bench::make_het(300, 100, threads) : bench::make_het(600, 200, threads);
 }
 
-void register_scenes(const Settings& s) {
+void register_scenes(const Settings& s, const char* pass) {
   for (const std::string name : {"channel", "drag", "het"})
     for (const int th : thread_counts(s))
       for (const bool split : {false, true}) {
@@ -287,11 +300,11 @@ void register_scenes(const Settings& s) {
         if (name == "het") key.append("/").append(std::to_string(th));
         // Lattice nodes of each scene (full sizes: channel 4096 x 1024, drag 4400 x 820, HET 600 x 200).
         const double cells = s.smoke ? 1e4 : name == "channel" ? 4194304.0 : name == "drag" ? 3608000.0 : 120000.0;
-        // 40 repetitions of ~30 ms: the cache-resident HET-like scene is the most exposed to another
-        // tenant's bursts (its step time varied 2x between runs a minute apart), so its best
-        // repetition needs samples spread over more than a second.
-        const Timing t = s.smoke ? Timing{1, 2} : Timing{40, iterations_for(cells, 5e7, 0.03)};
-        add(split ? "scene_split" : "scene", {{"scene", name}, {"threads", th}}, t, [=](benchmark::State& st) {
+        // 20 repetitions of ~30 ms per pass: the cache-resident HET-like scene is the most exposed to
+        // another tenant's bursts (its step time varied 2x between runs a minute apart).
+        const Timing t = s.smoke ? Timing{1, 2} : Timing{20, iterations_for(cells, 5e7, 0.03)};
+        add(split ? "scene_split" : "scene", {{"scene", name}, {"threads", th}, {"pass", pass}}, t,
+            [=](benchmark::State& st) {
           auto& c = g_cache.get<SceneAndSplit>(key, [&] {
             auto p = std::make_unique<SceneAndSplit>();
             p->scene = build_scene(name, s, th);
@@ -334,11 +347,11 @@ void register_scenes(const Settings& s) {
       }
 }
 
-void register_dem(const Settings& s) {
+void register_dem(const Settings& s, const char* pass) {
   const std::vector<long> sizes = s.smoke ? std::vector<long>{1000} : std::vector<long>{1000, 10000, 100000};
   for (const long n : sizes)
     for (const int th : thread_counts(s))
-      add("dem", {{"disks", n}, {"threads", th}},
+      add("dem", {{"disks", n}, {"threads", th}, {"pass", pass}},
           s.smoke ? Timing{1, 5} : Timing{15, iterations_for(double(n), 1e7, 0.03)}, [=](benchmark::State& st) {
         auto& p = g_cache.get<Packing>("dem/" + std::to_string(n) + "/" + std::to_string(th), [&] {
           auto q = std::make_unique<Packing>();
@@ -461,9 +474,16 @@ int main(int argc, char** argv) {
   out["determinism"] = determinism(s);
 
   register_stream(s, "first");
-  register_lattices(s);
-  register_scenes(s);
-  register_dem(s);
+  const auto& ps = passes(s);
+  register_periodic(s, ps.front());
+  register_scenes(s, ps.front());
+  register_dem(s, ps.front());
+  register_lattices(s);  // size sweep and instruction sets, between the two passes
+  if (ps.size() > 1) {
+    register_periodic(s, ps.back());
+    register_scenes(s, ps.back());
+    register_dem(s, ps.back());
+  }
   register_stream(s, "last");
   Collector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

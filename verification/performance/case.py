@@ -32,7 +32,8 @@ Derived quantities (each with its source)
 
 Noise
     The machine is shared. Every measurement is repeated (full: 10 to 40 repetitions) and the best
-    (shortest) repetition is reported, with the median, the spread between them, the 1-minute
+    (shortest) repetition is reported; the copy, the periodic kernels, the scenes and the DEM run
+    in two passes (before and after the size sweep), their repetitions pooled, with the median, the spread between them, the 1-minute
     load average at each repetition and the CPU share = process CPU time / (threads x wall time)
     of the best repetition (1 when the process had its cores all the time).
 
@@ -103,7 +104,7 @@ def bench_path(lbde: Path) -> Path:
 
 def find(data, group, **params):
     found = find_all(data, group, **params)
-    return found[0] if found else None
+    return merged(found)  # the passes of one benchmark (first, last) as one
 
 
 def find_all(data, group, **params):
@@ -112,7 +113,8 @@ def find_all(data, group, **params):
 
 
 def merged(bs):
-    """One benchmark entry holding the repetitions of several (the copy's two passes)."""
+    """One benchmark entry holding the repetitions of several (the two passes of the copy, the
+    periodic kernels, the scenes and the DEM)."""
     if not bs:
         return None
     return {"name": bs[0]["name"], "group": bs[0]["group"],
@@ -332,9 +334,9 @@ def body(args):
 
     # DEM.
     rows, dem, dem_share = [], {}, {}
-    for b in data["benchmarks"]:
-        if b["group"] != "dem":
-            continue
+    dem_keys = sorted({(b["params"]["disks"], b["params"]["threads"]) for b in data["benchmarks"] if b["group"] == "dem"})
+    for n_disks, n_threads in dem_keys:
+        b = merged(find_all(data, "dem", disks=n_disks, threads=n_threads))
         p = b["params"]
         rate = p["disks"] / best(b)  # disk-steps/s = disks x DE steps / wall time (one step per iteration)
         dem[(p["disks"], p["threads"])] = rate
@@ -502,7 +504,10 @@ def body(args):
         "stores). The targets of the performance issue are tabulated as met / not met.",
         f"The machine is shared (1-minute load average {params['1-min load during the measurements']} "
         f"on {m.get('logical_cpus')} logical CPUs during the measurements). Each number is the best "
-        "of several repetitions; 'spread' = median / best - 1 and 'CPU share' = process CPU time / "
+        "of several repetitions (for the copy, the periodic kernels, the scenes and the DEM pooled "
+        "over two passes, one before and one after the size sweep: another tenant sharing the "
+        "physical cores slows the cache-resident scenes and the DEM by up to 2x for minutes at a "
+        "time while the memory-bound kernels barely move); 'spread' = median / best - 1 and 'CPU share' = process CPU time / "
         "(threads x wall time) of the best repetition say how noisy it was: a CPU share well below 1 "
         "means other processes held the cores.",
         "'CPU-share corrected' divides each rate by the CPU share of its measurement (the rate "

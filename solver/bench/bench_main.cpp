@@ -360,7 +360,10 @@ void register_dem(const Settings& s, const char* pass) {
           q->engine->run(10, q->dt);  // warm-up: neighbour list built, loads evaluated
           return q;
         });
-        for (auto _ : st) p.engine->step(p.dt);
+        // All of a repetition's steps in one Engine::run, the call the coupler's sub-cycling makes
+        // (one parallel session; Engine::step alone opens one per step, about 3 us more).
+        const long batch = st.max_iterations;
+        while (st.KeepRunningBatch(batch)) p.engine->run(batch, p.dt);
         const auto en = p.engine->energies();
         st.counters["disks"] = double(n);
         st.counters["coordination"] = 2.0 * double(en.n_contacts) / double(n);

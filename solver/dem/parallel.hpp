@@ -63,7 +63,8 @@ class Workers {
     run_session(&call<std::remove_reference_t<F>>, &f);
   }
 
-  /// Calls body(block, begin, end) for every block of [0, n); blocks run in parallel.
+  /// Calls body(block, begin, end) for every block of [0, n); blocks run in parallel. Called by
+  /// the session's calling thread only; a body must not call for_blocks itself.
   template <class Body>
   void for_blocks(std::size_t n, Body&& body) {
     const std::size_t nb = block_count(n);

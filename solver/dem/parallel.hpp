@@ -23,7 +23,9 @@
 
 namespace lbde::dem::detail {
 
-inline constexpr std::size_t kBlock = 512;
+// 64: a few hundred disks (the HET's ~500) still split evenly between two threads (with 512, a
+// 532-disk packing split 512 / 20 and ran no faster on two threads than on one).
+inline constexpr std::size_t kBlock = 64;
 /// Outside a session, below this many items a loop runs on the calling thread (a parallel
 /// region costs more than it saves, and badly so on an oversubscribed machine). Inside a session a
 /// pass of two blocks or more is shared. Neither changes any result.

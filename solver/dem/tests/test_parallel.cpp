@@ -88,7 +88,7 @@ std::vector<double> small_packing(int threads, bool single_steps) {
   EngineOptions o;
   o.num_threads = threads;
   Engine e(m, o);
-  test_util::add_hex_packing(e, 40, 30, 0.005, 2650.0, -0.05, 0.08, 3);  // 1200 disks: 3 blocks
+  test_util::add_hex_packing(e, 40, 30, 0.005, 2650.0, -0.05, 0.08, 3);  // 1200 disks: 19 blocks
   e.bond_touching(0.0);
   e.add_wall(Wall::bottom(-0.01));
   e.set_gravity(0.0, -9.81);

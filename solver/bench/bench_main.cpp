@@ -296,7 +296,7 @@ void register_scenes(const Settings& s, const char* pass) {
     for (const int th : thread_counts(s))
       for (const bool split : {false, true}) {
         // The HET engine is built with its thread count; the other scenes do not depend on it.
-        std::string key = "scene/" + name;
+        std::string key = "scene/" + name + "/" + pass;  // each pass from the initial state
         if (name == "het") key.append("/").append(std::to_string(th));
         // Lattice nodes of each scene (full sizes: channel 4096 x 1024, drag 4400 x 820, HET 600 x 200).
         const double cells = s.smoke ? 1e4 : name == "channel" ? 4194304.0 : name == "drag" ? 3608000.0 : 120000.0;
@@ -353,7 +353,7 @@ void register_dem(const Settings& s, const char* pass) {
     for (const int th : thread_counts(s))
       add("dem", {{"disks", n}, {"threads", th}, {"pass", pass}},
           s.smoke ? Timing{1, 5} : Timing{15, iterations_for(double(n), 1e7, 0.03)}, [=](benchmark::State& st) {
-        auto& p = g_cache.get<Packing>("dem/" + std::to_string(n) + "/" + std::to_string(th), [&] {
+        auto& p = g_cache.get<Packing>("dem/" + std::to_string(n) + "/" + std::to_string(th) + "/" + pass, [&] {
           auto q = std::make_unique<Packing>();
           q->engine = bench::make_bonded_packing(n, th);
           q->dt = q->engine->critical_time_step().dt_allowed;

@@ -49,10 +49,10 @@ class ParticleBoundary final : public lb::Boundary {
   // The same links, forces and torques for the in-place (AA) fluid after its even sweep.
   void fill_ghosts(const lb::Lattice& lat, double* f, double gx, double gy) override;
   bool in_place_ready() const override { return true; }
-  // Row-fused form (the in-place fluid's sweep hands over its rows): a disk's links run as soon as
-  // every row of its FB nodes was handed over (its box rows are then still in cache), whichever
-  // thread hands over the last one; the same arithmetic per disk as apply()/fill_ghosts(), the
-  // same bits.
+  // Row-fused form (the in-place fluid's sweep hands over its rows): a disk's links run when the
+  // last row of its FB nodes is handed over if the others were (its rows are then still in cache),
+  // on the thread handing it over; else, next to another thread's block, in finish_rows() after
+  // the sweep. The same arithmetic per disk as apply()/fill_ghosts(), the same bits.
   bool fuses_rows() const override { return true; }
   void begin_rows(const lb::Lattice& lat) override;
   void apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) override;

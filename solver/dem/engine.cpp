@@ -620,7 +620,11 @@ void Engine::rebase_energy() {
 }
 
 void Engine::step(double dt, bool force) {
-  workers_->session(p_.size(), [&] { advance(dt, force); });  // in run's session already: called directly
+  // one session for the step's passes (parallel.hpp); a moved-from engine has no workers
+  if (detail::Workers* w = workers_.get())
+    w->session(p_.size(), [&] { advance(dt, force); });
+  else
+    advance(dt, force);
 }
 
 void Engine::advance(double dt, bool force) {
@@ -697,9 +701,13 @@ void Engine::advance(double dt, bool force) {
 
 void Engine::run(long n, double dt, bool force) {
   // one session: the passes of all n steps are shared without a fork and join each (parallel.hpp)
-  workers_->session(p_.size(), [&] {
+  const auto steps = [&] {
     for (long s = 0; s < n; ++s) advance(dt, force);
-  });
+  };
+  if (detail::Workers* w = workers_.get())
+    w->session(p_.size(), steps);
+  else
+    steps();
 }
 
 // ---- output ---------------------------------------------------------------------------------

@@ -50,8 +50,10 @@ void Workers::post(BlockThunk body, void* ctx, std::size_t n) {
   }
   const int others = team_ - 1;
   spin_until([&] { return done_.load(std::memory_order_acquire) == others; });  // the pass ends on every thread
+  // taken in any case: a worker's exception must not surface in a later pass
+  const std::exception_ptr theirs = std::exchange(worker_error_, nullptr);
   if (mine) std::rethrow_exception(mine);
-  if (worker_error_) std::rethrow_exception(std::exchange(worker_error_, nullptr));
+  if (theirs) std::rethrow_exception(theirs);
 }
 
 void Workers::serve(int rank, std::uint64_t seen) {
@@ -71,17 +73,18 @@ void Workers::serve(int rank, std::uint64_t seen) {
   }
 }
 
-void Workers::run_session(Thunk f, void* ctx) {
+void Workers::run_session(Thunk f, void* ctx, std::size_t team) {
   std::exception_ptr error;
   const std::uint64_t start = epoch_.load(std::memory_order_relaxed);
 #ifdef _OPENMP
-#pragma omp parallel num_threads(threads_)
+#pragma omp parallel num_threads(static_cast<int>(team))
 #endif
   {
 #ifdef _OPENMP
     const int rank = omp_get_thread_num();
 #else
     const int rank = 0;
+    (void)team;
 #endif
     if (rank == 0) {
 #ifdef _OPENMP

@@ -62,7 +62,9 @@ class Workers {
       f();
       return;
     }
-    run_session(&call<std::remove_reference_t<F>>, &f);
+    // no more threads than blocks of items: the others would only wait
+    run_session(&call<std::remove_reference_t<F>>, const_cast<void*>(static_cast<const void*>(&f)),
+                std::min<std::size_t>(std::size_t(threads_), block_count(items)));
   }
 
   /// Calls body(block, begin, end) for every block of [0, n); blocks run in parallel. Called by
@@ -71,7 +73,7 @@ class Workers {
   void for_blocks(std::size_t n, Body&& body) {
     const std::size_t nb = block_count(n);
     if (in_session() && nb >= 2) {
-      post(&call_block<std::remove_reference_t<Body>>, &body, n);
+      post(&call_block<std::remove_reference_t<Body>>, const_cast<void*>(static_cast<const void*>(&body)), n);
       return;
     }
     if (!in_session() && threads_ > 1 && n >= kParallelMinItems) {
@@ -108,7 +110,7 @@ class Workers {
     }
   }
 
-  void run_session(Thunk f, void* ctx);
+  void run_session(Thunk f, void* ctx, std::size_t team);
   void post(BlockThunk body, void* ctx, std::size_t n);  // runs the calling thread's share, waits for the rest
   void serve(int rank, std::uint64_t seen);              // the loop of the other threads
   void run_share(int rank);

@@ -117,6 +117,9 @@ def merged(bs):
     periodic kernels, the scenes and the DEM)."""
     if not bs:
         return None
+    strip = [{k: v for k, v in b["params"].items() if k != "pass"} for b in bs]
+    if any(p != strip[0] for p in strip) or len({b["group"] for b in bs}) != 1:
+        raise ValueError(f"merged: entries differ in more than their pass: {[b['name'] for b in bs]}")
     return {"name": bs[0]["name"], "group": bs[0]["group"],
             "params": {k: v for k, v in bs[0]["params"].items() if k != "pass"},
             "repetitions": [r for b in bs for r in b["repetitions"]]}

@@ -74,6 +74,13 @@ TEST(Parallel, ExceptionsOfEitherThreadEndTheSession) {
     EXPECT_TRUE(caught) << "block " << bad_block;
     EXPECT_FALSE(w.in_session());
   }
+  // both shares fail in one pass: one exception propagates, and none is left for a later pass
+  EXPECT_THROW(w.session(n, [&] {
+    w.for_blocks(n, [&](std::size_t blk, std::size_t, std::size_t) {
+      if (blk == 0 || blk == 3) throw std::runtime_error("both failed");
+    });
+  }), std::runtime_error);
+  EXPECT_NO_THROW(w.session(n, [&] { w.for_blocks(n, [](std::size_t, std::size_t, std::size_t) {}); }));
   EXPECT_THROW(w.session(n, [] { throw std::logic_error("serial part failed"); }), std::logic_error);
   std::atomic<int> blocks{0};  // the workers still serve a new session
   w.session(n, [&] { w.for_blocks(n, [&](std::size_t, std::size_t, std::size_t) { ++blocks; }); });

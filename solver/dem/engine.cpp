@@ -619,12 +619,20 @@ void Engine::rebase_energy() {
   energy_stale_ = false;
 }
 
-void Engine::step(double dt, bool force) {
-  // one session for the step's passes (parallel.hpp); a moved-from engine has no workers
-  if (detail::Workers* w = workers_.get())
-    w->session(p_.size(), [&] { advance(dt, force); });
+namespace {
+// f() in one session of the engine's workers (parallel.hpp), so that its passes are shared
+// without a fork and join each; a moved-from engine has no workers and runs f() directly.
+template <class F>
+void in_session(detail::Workers* w, std::size_t disks, F&& f) {
+  if (w)
+    w->session(disks, f);
   else
-    advance(dt, force);
+    f();
+}
+}  // namespace
+
+void Engine::step(double dt, bool force) {
+  in_session(workers_.get(), p_.size(), [&] { advance(dt, force); });
 }
 
 void Engine::advance(double dt, bool force) {
@@ -700,14 +708,9 @@ void Engine::advance(double dt, bool force) {
 }
 
 void Engine::run(long n, double dt, bool force) {
-  // one session: the passes of all n steps are shared without a fork and join each (parallel.hpp)
-  const auto steps = [&] {
+  in_session(workers_.get(), p_.size(), [&] {  // one session for all n steps
     for (long s = 0; s < n; ++s) advance(dt, force);
-  };
-  if (detail::Workers* w = workers_.get())
-    w->session(p_.size(), steps);
-  else
-    steps();
+  });
 }
 
 // ---- output ---------------------------------------------------------------------------------

@@ -42,6 +42,16 @@ inline int effective_threads(int requested) {
 #endif
 }
 
+/// Calls body(block, begin, end) for every block of [0, n) on the calling thread, without entering
+/// the OpenMP runtime: an `if (false)` parallel region still costs a GOMP_parallel call with a
+/// one-thread team (allocated and freed per loop), measured at ~2 % of a 600-disk run (4+ loops
+/// per DE step). Same blocks, same results.
+template <class Body>
+void serial_blocks(std::size_t n, Body& body) {
+  const std::size_t nb = block_count(n);
+  for (std::size_t b = 0; b < nb; ++b) body(b, b * kBlock, std::min(n, (b + 1) * kBlock));
+}
+
 /// The threads of one engine. Not copyable; owned through a pointer so that the engine can move.
 class Workers {
  public:
@@ -80,10 +90,7 @@ class Workers {
       parallel_loop(n, body);
       return;
     }
-    // On the calling thread without entering the OpenMP runtime: an `if (false)` parallel region
-    // still costs a GOMP_parallel call with a one-thread team (allocated and freed per loop),
-    // measured at ~2 % of a 600-disk run (4+ loops per DE step). Same blocks, same results.
-    for (std::size_t b = 0; b < nb; ++b) body(b, b * kBlock, std::min(n, (b + 1) * kBlock));
+    serial_blocks(n, body);
   }
 
  private:
@@ -129,12 +136,10 @@ class Workers {
 /// Calls body(block, begin, end) for every block of [0, n): on the calling thread if w is null.
 template <class Body>
 void for_blocks(std::size_t n, Workers* w, Body&& body) {
-  if (w) {
+  if (w)
     w->for_blocks(n, body);
-    return;
-  }
-  const std::size_t nb = block_count(n);
-  for (std::size_t b = 0; b < nb; ++b) body(b, b * kBlock, std::min(n, (b + 1) * kBlock));
+  else
+    serial_blocks(n, body);
 }
 
 }  // namespace lbde::dem::detail

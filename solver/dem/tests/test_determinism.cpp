@@ -1,13 +1,13 @@
 // Bitwise reproducibility: same input and thread count, and 1 vs 2 threads.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <vector>
 
 #include "dem/engine.hpp"
 #include "test_helpers.hpp"
 
 using namespace lbde::dem;
+using lbde::dem::test_util::bitwise_equal;
 using lbde::dem::test_util::add_hex_packing;
 using lbde::dem::test_util::basic_material;
 
@@ -37,10 +37,6 @@ std::vector<double> run_scene(int threads) {
                      double(en.bonds_broken_tensile), e.wall_force_y(0)});
   EXPECT_GT(en.bonds_broken_shear + en.bonds_broken_tensile, 0);
   return s;
-}
-
-bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 }  // namespace

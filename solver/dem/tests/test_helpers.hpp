@@ -2,11 +2,18 @@
 // Small scene builders shared by the DE unit tests.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
+#include <vector>
 
 #include "dem/engine.hpp"
 
 namespace lbde::dem::test_util {
+
+/// Same length and the same bits in every element (NaNs and signed zeros included).
+inline bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
 
 inline MaterialParams basic_material(double kn_over_d = 1e6, double ks_over_kn = 0.4, double phi_deg = 20.0,
                                      double cn_over_d = 0.0, double cs_over_d = 0.0) {

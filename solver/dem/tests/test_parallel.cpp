@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstring>
 #include <set>
 #include <stdexcept>
 #include <vector>
@@ -113,16 +112,12 @@ std::vector<double> small_packing(int threads, bool single_steps) {
   return s;
 }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
 }  // namespace
 
 TEST(Parallel, SmallPackingSameBitsWithOneAndTwoThreads) {
   static_assert(40 * 30 < detail::kParallelMinItems);
   const auto ref = small_packing(1, false);
-  EXPECT_TRUE(same_bits(ref, small_packing(2, false))) << "run(), 2 threads";
-  EXPECT_TRUE(same_bits(ref, small_packing(2, true))) << "step(), 2 threads";
-  EXPECT_TRUE(same_bits(ref, small_packing(1, true))) << "step(), 1 thread";
+  EXPECT_TRUE(test_util::bitwise_equal(ref, small_packing(2, false))) << "run(), 2 threads";
+  EXPECT_TRUE(test_util::bitwise_equal(ref, small_packing(2, true))) << "step(), 2 threads";
+  EXPECT_TRUE(test_util::bitwise_equal(ref, small_packing(1, true))) << "step(), 1 thread";
 }

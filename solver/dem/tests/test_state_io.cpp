@@ -13,6 +13,7 @@
 #include "test_helpers.hpp"
 
 using namespace lbde::dem;
+using lbde::dem::test_util::bitwise_equal;
 using lbde::dem::test_util::add_hex_packing;
 using lbde::dem::test_util::basic_material;
 
@@ -44,10 +45,6 @@ std::vector<double> observables(const Engine& e) {
   for (std::size_t w = 0; w < e.wall_count(); ++w) s.insert(s.end(), {e.wall_force_x(w), e.wall_force_y(w), e.wall(w).py});
   s.push_back(double(e.stats().neighbour_rebuilds));
   return s;
-}
-
-bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 MaterialParams bonded_material() {

@@ -6,6 +6,7 @@
 #include "scene/scene_error.hpp"
 #include "sim/fluid_setup.hpp"
 #include "sim/model.hpp"
+#include "sim/threads.hpp"
 
 namespace lbde::app {
 
@@ -18,13 +19,17 @@ int cmd_info(const CliArgs& args) {
     return kBadInput;
   }
   std::unique_ptr<sim::Model> model;
+  sim::ThreadSetting threads;
   try {
-    model = std::make_unique<sim::Model>(sc);
+    threads = sim::decide_threads(args.threads, sc.run.threads);
+    sim::apply_threads(threads);
+    model = std::make_unique<sim::Model>(sc, threads.threads);
   } catch (const scene::SceneError& e) {
     std::fprintf(stderr, "lbde: error: %s\n", e.what());
     return kBadInput;
   }
   std::printf("scene            %s\n", sc.file.c_str());
+  std::printf("threads          %d (%s)\n", threads.threads, threads.source.c_str());
   std::printf("kind             %s\n", model->coupler() ? "coupled LB-DE" : model->fluid() ? "fluid (LB)" : "discrete elements (DEM)");
   if (const auto* e = model->engine()) {
     const auto& d = model->dem_info();

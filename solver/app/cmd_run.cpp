@@ -1,5 +1,4 @@
 // `lbde run`: read the scene, build the model it declares, run it, write the outputs and summary.json.
-#include <omp.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "scene/scene_error.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/snapshot.hpp"
+#include "sim/threads.hpp"
 
 namespace lbde::app {
 namespace {
@@ -57,9 +57,13 @@ std::vector<std::unique_ptr<sim::Reporter>> make_reporters(const scene::Scene& s
 int cmd_run(const CliArgs& args) {
   scene::Scene sc;
   std::unique_ptr<sim::Model> model;
+  sim::ThreadSetting threads;
   try {
     sc = scene::load_scene(args.scene, args.overrides, args.unsets);
-    model = std::make_unique<sim::Model>(sc);
+    // decided once, before anything is built: every parallel region of the run obeys it
+    threads = sim::decide_threads(args.threads, sc.run.threads);
+    sim::apply_threads(threads);
+    model = std::make_unique<sim::Model>(sc, threads.threads);
   } catch (const scene::SceneError& e) {
     std::fprintf(stderr, "lbde: error: %s\n", e.what());
     if (!args.resume) mark_stale_summary(args.out, e.what());
@@ -72,9 +76,6 @@ int cmd_run(const CliArgs& args) {
                  ec.message().c_str());
     return kFailure;
   }
-  const int threads = args.threads >= 0 ? args.threads : sc.run.threads;
-  if (threads > 0) omp_set_num_threads(threads);
-
   // Checkpoint and resume: the loop state, the model and the reporters from DIR/checkpoint.bin.
   const std::string ckpt = args.out + "/checkpoint.bin";
   const std::string fingerprint = sim::scene_fingerprint(sc);
@@ -93,7 +94,7 @@ int cmd_run(const CliArgs& args) {
   const long long resumed_from = args.resume ? model->steps() : -1;
   const bool mean_phase_resumed = state.main_done;
 
-  auto summary = summary_json(*model, "running");
+  auto summary = summary_json(*model, "running", threads);
   if (args.resume) summary["resumed_from_step"] = resumed_from;
   write_summary(args.out, summary);
 

@@ -1,7 +1,5 @@
 #include "app/summary.hpp"
 
-#include <omp.h>
-
 #include "io/atomic_file.hpp"
 #include "units/lattice_limits.hpp"
 
@@ -15,10 +13,10 @@ nlohmann::json lattice_json(const sim::LatticeParams& p) {
   return j;
 }
 
-nlohmann::json summary_json(const sim::Model& model, const std::string& status) {
+nlohmann::json summary_json(const sim::Model& model, const std::string& status, const sim::ThreadSetting& threads) {
   const auto& sc = model.scene();
   nlohmann::json j = {{"status", status}, {"scene_file", sc.file}, {"scene", sc.resolved},
-                      {"threads", omp_get_max_threads()}, {"dt", model.dt()}};
+                      {"threads", threads.threads}, {"threads_from", threads.source}, {"dt", model.dt()}};
   j["kind"] = model.coupler() ? "coupled" : model.fluid() ? "fluid" : "dem";
   if (const auto* f = model.fluid()) {
     j["lattice"] = lattice_json(sim::lattice_params(sc, *model.units()));
@@ -68,8 +66,18 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
                      {"mass_uncovered", uc.mass_per_depth_to_si(L.uncovered)}};
     // Wall-clock seconds of each part of the coupled steps of this process (Coupler::timers()).
     const auto& t = c->timers();
-    j["step_parts_s"] = {{"map", t.map_s}, {"collide_stream", t.collide_stream_s},
-                         {"forces", t.forces_s}, {"dem", t.dem_s}, {"steps", t.steps}};
+    // The phases of Coupler::step (the benchmark's step split): map, fluid step (collide-stream
+    // with the domain boundaries, plus the disk links fused into it), force hand-over, DE sub-steps.
+    j["step_parts_s"] = {{"map", t.map_s}, {"collide_stream", t.collide_stream_s}, {"links", t.links_s},
+                         {"fluid_step", t.collide_stream_s + t.links_s}, {"hand_over", t.hand_over_s},
+                         {"forces", t.forces_s}, {"dem", t.dem_s}, {"steps", t.steps}, {"dem_steps", t.dem_steps}};
+    if (t.steps > 0) {
+      const double per = 1e3 / double(t.steps);
+      j["step_parts_ms_per_step"] = {{"map", t.map_s * per}, {"fluid_step", (t.collide_stream_s + t.links_s) * per},
+                                     {"links", t.links_s * per}, {"hand_over", t.hand_over_s * per},
+                                     {"dem", t.dem_s * per},
+                                     {"total", (t.map_s + t.collide_stream_s + t.forces_s + t.dem_s) * per}};
+    }
   }
 }
 

@@ -205,51 +205,24 @@ SplitStepper::SplitStepper(Scene& s) : s_(s), shadow_(s.fluid->lattice()) {
     for (std::size_t p = 0; p < lat.padded_size(); ++p) shadow_.cur(k)[p] = shadow_.next(k)[p] = feq[k];
 }
 
-void SplitStepper::hand_over_forces() {
-  // Replica of coupling::Coupler::apply_forces() (private): per-depth link force x thickness, the
-  // mean of two consecutive LB steps (paper section 2.2), set on the free disks.
-  const auto& pb = s_.coupler->particle_boundary();
-  const auto& opt = s_.coupler->options();
-  const units::UnitConverter& uc = *s_.uc;
-  dem::Engine& e = *s_.engine;
-  const std::size_t n = e.size();
-  std::vector<double> fx(n, 0.0), fy(n, 0.0), tq(n, 0.0);
-  for (std::size_t d = 0; d < n && d < pb.fx().size(); ++d) {
-    fx[d] = uc.force_per_depth_to_si(pb.fx()[d]) * opt.thickness;
-    fy[d] = uc.force_per_depth_to_si(pb.fy()[d]) * opt.thickness;
-    tq[d] = uc.torque_per_depth_to_si(pb.torque()[d]) * opt.thickness;
-  }
-  const bool avg = opt.average_two_steps && have_previous_ && pfx_.size() == n;
-  for (std::size_t d = 0; d < n; ++d) {
-    if (e.motion(d) != dem::Motion::free) continue;
-    if (avg)
-      e.set_external_force(d, 0.5 * (fx[d] + pfx_[d]), 0.5 * (fy[d] + pfy_[d]), 0.5 * (tq[d] + ptq_[d]));
-    else
-      e.set_external_force(d, fx[d], fy[d], tq[d]);
-  }
-  pfx_ = std::move(fx);
-  pfy_ = std::move(fy);
-  ptq_ = std::move(tq);
-  have_previous_ = true;
-}
-
 StepSplit SplitStepper::step() {
   using Clock = std::chrono::steady_clock;
   StepSplit r;
   lb::Fluid& f = *s_.fluid;
   const lb::Lattice& lat = f.lattice();
   const auto links_s = [&] { return s_.coupler ? s_.coupler->particle_boundary().apply_seconds() : 0.0; };
+  // The phases of coupling::Coupler::step(), called as they are.
+  coupling::Coupler* c = s_.coupler.get();
   const auto t0 = Clock::now();
-  if (s_.coupler) s_.coupler->map();
+  if (c) c->map();
   const auto t1 = Clock::now();
   const double l0 = links_s();
-  f.step();
+  c ? c->fluid_step() : f.step();
   const auto t2 = Clock::now();
   r.links = links_s() - l0;
-  if (s_.coupler) hand_over_forces();
+  if (c) c->hand_over_forces();
   const auto t3 = Clock::now();
-  if (s_.coupler)
-    s_.engine->run(s_.coupler->options().substeps, s_.coupler->dt_dem(), s_.coupler->options().force_dt);
+  if (c) c->dem_substeps();
   const auto t4 = Clock::now();
   r.mapping = seconds(t0, t1);
   r.fluid_step = seconds(t1, t2);

@@ -52,19 +52,18 @@ std::unique_ptr<Scene> make_het(int nx, int ny, int dem_threads);
 // of solver/dem/bench/dem_bench.cpp, so that both benchmarks time the same packing.
 std::unique_ptr<dem::Engine> make_bonded_packing(long n_disks, int threads);
 
-// Times the parts of one real step of a scene (map, Fluid::step, forces, DEM: the order of
-// Coupler::step()) from outside:
+// Times the phases of one real step of a scene (Coupler::map, fluid_step, hand_over_forces,
+// dem_substeps: what Coupler::step() runs) from outside:
 //   mapping         Coupler::map() (disks -> solid map, refill, boundary links)
-//   fluid_step      Fluid::step(): the sweep with the disk links fused into it (in place), the
+//   fluid_step      Coupler::fluid_step() (Fluid::step()): the sweep with the disk links fused into it (in place), the
 //                   domain boundaries: the lattice part of the step
 //   links           the disk links (ParticleBoundary: bounce-back, momentum exchange) inside it:
 //                   ParticleBoundary::apply_seconds(), in the fused sweep the first thread's time
 //   boundaries      the domain boundaries (periodic, walls, Zou-He), timed on a shadow copy of the
 //                   populations after the step (the real ones run inside Fluid::step)
 //   collide_stream  fluid_step - links - boundaries
-//   forces          the hand-over of the link forces to the engine (two-step average; a replica of
-//                   the Coupler's private apply_forces(), which the public API cannot call)
-//   dem             dem::Engine::run(substeps, dt_DE)
+//   forces          Coupler::hand_over_forces(): the link forces to the engine (two-step average)
+//   dem             Coupler::dem_substeps(): dem::Engine::run(substeps, dt_DE)
 struct StepSplit {
   double mapping = 0, collide_stream = 0, boundaries = 0, links = 0, forces = 0, dem = 0, fluid_step = 0;
 };
@@ -75,12 +74,9 @@ class SplitStepper {
   StepSplit step();
 
  private:
-  void hand_over_forces();
   Scene& s_;
   lb::Populations shadow_;
   bool shadow_odd_ = false;  // in place: the next shadow boundaries follow an odd sweep
-  std::vector<double> pfx_, pfy_, ptq_;
-  bool have_previous_ = false;
 };
 
 // Bitwise comparison of two scenes' states: every node's populations and every disk's state.

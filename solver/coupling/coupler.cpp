@@ -6,6 +6,10 @@
 #include <string>
 
 namespace lbde::coupling {
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
 
 Coupler::Coupler(lb::Fluid& fluid, dem::Engine& engine, const units::UnitConverter& uc, const CouplingOptions& opt)
     : fluid_(fluid), engine_(engine), uc_(uc), opt_(opt), map_(fluid.lattice().nx(), fluid.lattice().ny()) {
@@ -88,6 +92,7 @@ void Coupler::refill(const std::vector<NodeChange>& changes) {
 }
 
 void Coupler::map() {
+  const auto t0 = Clock::now();
   sync_geometry();
   const int nx = map_.nx(), ny = map_.ny();
   for (std::size_t d = 0; d < geom_.size(); ++d) {
@@ -102,9 +107,11 @@ void Coupler::map() {
   map_.update(geom_, changes_);
   refill(changes_);
   pb_->rebuild_links(fluid_.lattice(), changes_);
+  timers_.map_s += seconds_since(t0);
 }
 
-void Coupler::apply_forces() {
+void Coupler::hand_over_forces() {
+  const auto t0 = Clock::now();
   const std::size_t n = geom_.size();
   sfx_.assign(n, 0.0);
   sfy_.assign(n, 0.0);
@@ -131,29 +138,35 @@ void Coupler::apply_forces() {
   have_previous_ = true;
   for (std::size_t d = 0; d < n; ++d)
     if (engine_.motion(d) == dem::Motion::free) engine_.set_external_force(d, afx_[d], afy_[d], atq_[d]);
+  const double s = seconds_since(t0);
+  timers_.hand_over_s += s;
+  timers_.forces_s += s;
+}
+
+void Coupler::fluid_step() {
+  const auto t0 = Clock::now();
+  const double links0 = pb_->apply_seconds();
+  fluid_.step();
+  const double links = pb_->apply_seconds() - links0;  // the disk links run inside the fluid step
+  timers_.collide_stream_s += seconds_since(t0) - links;
+  timers_.links_s += links;
+  timers_.forces_s += links;
+  ++timers_.steps;
+}
+
+void Coupler::dem_substeps() {
+  const auto t0 = Clock::now();
+  // Forces held constant over the n DE sub-steps (paper section 2.3).
+  engine_.run(opt_.substeps, dt_dem_, opt_.force_dt);
+  timers_.dem_s += seconds_since(t0);
+  timers_.dem_steps += opt_.substeps;
 }
 
 void Coupler::step() {
-  using Clock = std::chrono::steady_clock;
-  const auto sec = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
-  const auto t0 = Clock::now();
   map();
-  const auto t1 = Clock::now();
-  const double links0 = pb_->apply_seconds();
-  fluid_.step();
-  const auto t2 = Clock::now();
-  apply_forces();
-  const auto t3 = Clock::now();
-  // Forces held constant over the n DE sub-steps (paper section 2.3).
-  engine_.run(opt_.substeps, dt_dem_, opt_.force_dt);
-  const auto t4 = Clock::now();
-  const double links = pb_->apply_seconds() - links0;  // the disk links run inside the fluid step
-  timers_.map_s += sec(t0, t1);
-  timers_.collide_stream_s += sec(t1, t2) - links;
-  timers_.forces_s += links + sec(t2, t3);
-  timers_.dem_s += sec(t3, t4);
-  ++timers_.steps;
-  timers_.dem_steps += opt_.substeps;
+  fluid_step();
+  hand_over_forces();
+  dem_substeps();
 }
 
 }  // namespace lbde::coupling

@@ -40,13 +40,15 @@ struct MassLedger {
   double jx_uncovered = 0, jy_uncovered = 0;  // fluid momentum created in the refilled nodes
 };
 
-// Wall-clock seconds of each part of the coupled steps so far.
+// Wall-clock seconds of each phase of the coupled steps so far (the phases of Coupler::step).
 struct CouplerTimers {
-  double map_s = 0;             // disks -> solid map, refill of uncovered nodes, boundary links
-  double collide_stream_s = 0;  // the fluid step without the disk links (sweep + domain boundaries)
-  double forces_s = 0;          // bounce-back on the disk links with momentum exchange, force average
-  double dem_s = 0;             // the n DE sub-steps
-  long long steps = 0;          // LB steps timed
+  double map_s = 0;             // map(): disks -> solid map, refill of uncovered nodes, boundary links
+  double collide_stream_s = 0;  // fluid_step() without the disk links (sweep + domain boundaries)
+  double links_s = 0;           // the disk links inside fluid_step(): bounce-back, momentum exchange
+  double hand_over_s = 0;       // hand_over_forces(): SI forces, two-step average, set on the disks
+  double forces_s = 0;          // links_s + hand_over_s
+  double dem_s = 0;             // dem_substeps(): the n DE sub-steps
+  long long steps = 0;          // LB steps timed (fluid_step calls)
   long long dem_steps = 0;      // DE sub-steps timed
 };
 
@@ -54,10 +56,22 @@ class Coupler {
  public:
   Coupler(lb::Fluid& fluid, dem::Engine& engine, const units::UnitConverter& uc, const CouplingOptions& opt);
 
-  // One LB step and its n DE sub-steps.
+  // One LB step and its n DE sub-steps: the four phases below, in this order (paper section 2.3).
   void step();
-  // Maps the disks on the lattice without stepping (done by step(); call once before output at t = 0).
+
+  // The phases of step(), each timed into timers(). A caller that composes them itself (the
+  // benchmark) runs exactly what step() runs.
+  // 1. The disks on the lattice: solid map, refill of uncovered nodes, boundary links. Call it
+  //    once before output at t = 0 as well.
   void map();
+  // 2. The fluid step (lb::Fluid::step): the collide-stream sweep with the disk links fused into
+  //    it (bounce-back on moving disks, paper eq. 6, and momentum exchange) and the domain boundaries.
+  void fluid_step();
+  // 3. The link forces of this step to SI units, averaged with the previous step's (paper section
+  //    2.2), set on the free disks as external forces.
+  void hand_over_forces();
+  // 4. The n DE sub-steps with those forces held constant (paper section 2.3).
+  void dem_substeps();
 
   // Exact state for checkpoint/restart (coupler_state_io.cpp): the disk geometry of the last map
   // (from which the solid map and the boundary links are rebuilt as they were), the previous step's
@@ -86,7 +100,6 @@ class Coupler {
  private:
   void sync_geometry();
   void refill(const std::vector<NodeChange>& changes);
-  void apply_forces();
 
   lb::Fluid& fluid_;
   dem::Engine& engine_;

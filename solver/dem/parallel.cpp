@@ -2,7 +2,7 @@
 
 #include "dem/workers_handle.hpp"
 
-#include <thread>
+#include <chrono>
 #include <utility>
 
 namespace lbde::dem::detail {
@@ -15,13 +15,23 @@ inline void cpu_relax() {
 #endif
 }
 
-/// Spins until pred() holds; yields the core now and then, so that a waiting thread does not
-/// starve a descheduled partner on an oversubscribed machine.
-template <class Pred>
-void spin_until(Pred pred) {
-  for (unsigned k = 1; !pred(); ++k) {
+/// Waits until `a` no longer holds `old`: spins for at most kSpinSeconds, then blocks in
+/// std::atomic::wait (a futex on Linux) until a notify. Returns the new value (acquire).
+std::uint32_t wait_change(const std::atomic<std::uint32_t>& a, std::uint32_t old) {
+  using Clock = std::chrono::steady_clock;
+  std::uint32_t v = a.load(std::memory_order_acquire);
+  if (v != old) return v;
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kSpinSeconds));
+  for (unsigned k = 1;; ++k) {
     cpu_relax();
-    if ((k & 0x3fffu) == 0) std::this_thread::yield();
+    v = a.load(std::memory_order_acquire);
+    if (v != old) return v;
+    if ((k & 63u) == 0 && Clock::now() >= until) break;
+  }
+  for (;;) {
+    a.wait(old, std::memory_order_acquire);
+    v = a.load(std::memory_order_acquire);
+    if (v != old) return v;
   }
 }
 
@@ -42,24 +52,25 @@ void Workers::post(BlockThunk body, void* ctx, std::size_t n) {
   n_ = n;
   done_.store(0, std::memory_order_relaxed);  // every thread reported the previous pass
   epoch_.fetch_add(1, std::memory_order_release);
+  epoch_.notify_all();
   std::exception_ptr mine;
   try {
     run_share(0);
   } catch (...) {
     mine = std::current_exception();
   }
-  const int others = team_ - 1;
-  spin_until([&] { return done_.load(std::memory_order_acquire) == others; });  // the pass ends on every thread
+  const auto others = static_cast<std::uint32_t>(team_ - 1);
+  for (std::uint32_t d = done_.load(std::memory_order_acquire); d != others;)  // the pass ends on every thread
+    d = wait_change(done_, d);
   // taken in any case: a worker's exception must not surface in a later pass
   const std::exception_ptr theirs = std::exchange(worker_error_, nullptr);
   if (mine) std::rethrow_exception(mine);
   if (theirs) std::rethrow_exception(theirs);
 }
 
-void Workers::serve(int rank, std::uint64_t seen) {
+void Workers::serve(int rank, std::uint32_t seen) {
   for (;;) {
-    spin_until([&] { return epoch_.load(std::memory_order_acquire) != seen; });
-    seen = epoch_.load(std::memory_order_acquire);
+    seen = wait_change(epoch_, seen);
     if (!body_) return;  // the session ended
     try {
       run_share(rank);
@@ -70,12 +81,13 @@ void Workers::serve(int rank, std::uint64_t seen) {
       if (!worker_error_) worker_error_ = std::current_exception();
     }
     done_.fetch_add(1, std::memory_order_release);
+    done_.notify_one();  // the posting thread
   }
 }
 
 void Workers::run_session(Thunk f, void* ctx, std::size_t team) {
   std::exception_ptr error;
-  const std::uint64_t start = epoch_.load(std::memory_order_relaxed);
+  const std::uint32_t start = epoch_.load(std::memory_order_relaxed);
 #ifdef _OPENMP
 #pragma omp parallel num_threads(static_cast<int>(team))
 #endif
@@ -98,6 +110,7 @@ void Workers::run_session(Thunk f, void* ctx, std::size_t team) {
       if (team_ > 1) {  // end of session: an empty pass
         body_ = nullptr;
         epoch_.fetch_add(1, std::memory_order_release);
+        epoch_.notify_all();
       }
       team_ = 1;
     } else {

@@ -6,9 +6,11 @@
 // Two ways of running the blocks on several threads:
 //  - a session (Workers::session): one OpenMP parallel region around many passes (Engine::run's
 //    steps). The calling thread runs the engine's serial code; the other threads of the region
-//    wait in a spin loop and take their share of each pass's blocks as soon as it is posted. A
-//    pass then costs one round trip between the cores instead of a fork and a join, which is what
-//    makes two threads pay on a thousand disks;
+//    wait for a pass and take their share of its blocks as soon as it is posted. A pass then
+//    costs one round trip between the cores instead of a fork and a join, which is what makes
+//    two threads pay on a thousand disks. A waiting thread spins for a bounded time (kSpinSeconds)
+//    and then blocks (futex, through std::atomic::wait), so that a thread whose partner was
+//    descheduled (several runs on one machine) gives its core away instead of burning it;
 //  - outside a session, an OpenMP parallel loop per pass, only for large passes (a fork and join
 //    per pass costs more than it saves on small ones).
 #include <algorithm>
@@ -30,6 +32,11 @@ inline constexpr std::size_t kBlock = 64;
 /// region costs more than it saves, and badly so on an oversubscribed machine). Inside a session a
 /// pass of two blocks or more is shared. Neither changes any result.
 inline constexpr std::size_t kParallelMinItems = 8192;
+
+/// How long a waiting thread spins before it blocks: longer than the serial gaps between the
+/// passes of one DE step (so a pass normally costs no system call), far shorter than a scheduler
+/// time slice (so an oversubscribed machine loses little to spinning).
+inline constexpr double kSpinSeconds = 50e-6;
 
 inline std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
 
@@ -119,7 +126,7 @@ class Workers {
 
   void run_session(Thunk f, void* ctx, std::size_t team);
   void post(BlockThunk body, void* ctx, std::size_t n);  // runs the calling thread's share, waits for the rest
-  void serve(int rank, std::uint64_t seen);              // the loop of the other threads
+  void serve(int rank, std::uint32_t seen);              // the loop of the other threads
   void run_share(int rank);
 
   int threads_;
@@ -129,8 +136,9 @@ class Workers {
   void* ctx_ = nullptr;
   std::size_t n_ = 0;
   std::exception_ptr worker_error_;  // the first exception of another thread's share, rethrown by post
-  alignas(64) std::atomic<std::uint64_t> epoch_{0};
-  alignas(64) std::atomic<int> done_{0};
+  // 32-bit: the width std::atomic::wait maps onto a futex directly
+  alignas(64) std::atomic<std::uint32_t> epoch_{0};
+  alignas(64) std::atomic<std::uint32_t> done_{0};
 };
 
 /// Calls body(block, begin, end) for every block of [0, n): on the calling thread if w is null.

@@ -18,13 +18,13 @@ std::string fmt6(double v) {
 
 Model::~Model() = default;
 
-Model::Model(const scene::Scene& sc) : scene_(sc) {
+Model::Model(const scene::Scene& sc, int threads) : scene_(sc) {
   if (sc.has_fluid) {
     uc_ = std::make_unique<units::UnitConverter>(make_converter(sc));
     fluid_ = make_fluid(sc, *uc_);
     dt_ = uc_->dt();
   }
-  if (sc.dem.present) build_engine();
+  if (sc.dem.present) build_engine(threads);
   if (fluid_ && engine_) {
     coupling::CouplingOptions opt;
     opt.radius_factor = sc.coupling.radius_factor;
@@ -51,7 +51,7 @@ Model::Model(const scene::Scene& sc) : scene_(sc) {
   }
 }
 
-void Model::build_engine() {
+void Model::build_engine(int threads) {
   const auto& d = scene_.dem;
   dem::MaterialParams m;
   m.kn_over_d = d.kn_over_d;
@@ -65,6 +65,7 @@ void Model::build_engine() {
   o.mass_convention = d.mass_convention == "sphere" ? dem::MassConvention::sphere : dem::MassConvention::disk;
   o.thickness = d.thickness;
   o.dt_safety = d.safety;
+  o.num_threads = threads;
   engine_ = std::make_unique<dem::Engine>(m, o);
   engine_->set_gravity(d.gravity[0], d.gravity[1]);
   for (const auto& w : d.walls) {

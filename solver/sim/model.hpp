@@ -19,7 +19,9 @@ namespace lbde::sim {
 
 class Model {
  public:
-  explicit Model(const scene::Scene& sc);
+  // `threads`: the DE engine's threads (sim/threads.hpp decides them; 0: the OpenMP default). The
+  // lattice's regions follow the OpenMP thread count of the calling thread (sim::apply_threads).
+  explicit Model(const scene::Scene& sc, int threads = 0);
   ~Model();
 
   // One step: an LB step (with its DE sub-steps when coupled), or one DE step (DEM-only).
@@ -55,7 +57,7 @@ class Model {
   void load_state(std::istream& in);
 
  private:
-  void build_engine();
+  void build_engine(int threads);
   std::uint8_t parts() const;  // bit 0 fluid, 1 engine, 2 coupler
   void apply_sinks();
   scene::Scene scene_;

@@ -165,3 +165,28 @@ def test_results_do_not_depend_on_the_thread_count(lbde, tmp_path):
         assert r.returncode == 0, r.stderr
         finals.append((out / "particles_final.csv").read_bytes())
     assert finals[0] == finals[1]
+
+
+def test_fewer_threads_while_other_processes_hold_the_cpus(lbde, tmp_path):
+    """With every CPU but one held by a busy process, a run of two threads goes down to one
+    (summary.json: threads_governor) and gives the bits of a one-thread run."""
+    cpus = len(os.sched_getaffinity(0))
+    path = scene(tmp_path, "dem")
+    hogs = [subprocess.Popen(["/usr/bin/python3", "-c", "while True: pass"]) for _ in range(max(1, cpus - 1))]
+    try:
+        time.sleep(0.3)
+        out = tmp_path / "busy"
+        r = run(lbde, "run", path, "--out", out, "--threads", 2, "--set", "run.steps=20000", "--quiet")
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    gov = s["threads_governor"]
+    assert s["threads"] == 2 and gov["fewest_threads"] == 1 and gov["reductions"] >= 1, gov
+    assert gov["steps_with_fewer_threads"] > 0
+    one = tmp_path / "one"
+    r = run(lbde, "run", path, "--out", one, "--threads", 1, "--set", "run.steps=20000", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert (out / "particles_final.csv").read_bytes() == (one / "particles_final.csv").read_bytes()

@@ -103,6 +103,23 @@ int cmd_run(const CliArgs& args) {
   opt.stop = &g_stop;
   opt.checkpoint_every = sc.output.checkpoint_every;
   opt.checkpoint_seconds = 60.0 * sc.output.checkpoint_minutes;
+  // Fewer threads while other processes hold CPUs (same results; summary.json says how often).
+  sim::ThreadGovernor governor(threads.threads);
+  long long steps_with_fewer = 0;
+  int applied = threads.threads;
+  opt.after_step = [&] {
+    const int n = governor.poll();
+    if (n != applied) {
+      sim::apply_threads({n, threads.source});
+      if (model->engine()) model->engine()->set_num_threads(n);
+      applied = n;
+    }
+    if (n < threads.threads) ++steps_with_fewer;
+  };
+  const auto add_governor = [&](nlohmann::json& j) {
+    j["threads_governor"] = {{"steps_with_fewer_threads", steps_with_fewer}, {"fewest_threads", governor.fewest()},
+                             {"reductions", governor.reductions()}};
+  };
   long long checkpoint_step = -1;
   opt.checkpoint = [&](const sim::LoopState& st) {
     sim::write_checkpoint(ckpt, fingerprint, *model, reporters, st);
@@ -119,6 +136,7 @@ int cmd_run(const CliArgs& args) {
                           {"suggestion", d.suggestion}, {"kind", d.kind}, {"index", d.index}, {"other", d.other},
                           {"value", std::isfinite(d.value) ? nlohmann::json(d.value) : nlohmann::json(nullptr)}};
     add_disk_speed(summary, state.res, *model);
+    add_governor(summary);
     write_summary(args.out, summary);
     return kDiverged;
   }
@@ -137,6 +155,7 @@ int cmd_run(const CliArgs& args) {
   summary["status"] = res.interrupted ? "interrupted" : "ok";
   add_result(summary, res, *model);
   if (checkpoint_step >= 0) summary["checkpoint_step"] = checkpoint_step;
+  add_governor(summary);
   write_summary(args.out, summary);
   if (res.interrupted) {
     std::fprintf(stderr, "lbde: %s: interrupted at step %lld; outputs written up to it, checkpoint %s\n",

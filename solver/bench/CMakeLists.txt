@@ -3,7 +3,7 @@
 # `unit`). The performance report, verification/performance/case.py, runs lbde_bench.
 add_library(lbde_bench_support STATIC scenes.cpp machine.cpp stream_copy.cpp)
 target_include_directories(lbde_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(lbde_bench_support PUBLIC lbde_lb lbde_dem lbde_coupling nlohmann_json::nlohmann_json)
+target_link_libraries(lbde_bench_support PUBLIC lbde_sim nlohmann_json::nlohmann_json)
 target_compile_definitions(lbde_bench_support PRIVATE LBDE_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
                            LBDE_BENCH_NATIVE=$<BOOL:${LBDE_NATIVE}>)
 

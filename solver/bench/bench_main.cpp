@@ -50,7 +50,15 @@ using lbde::lb::StoreMode;
 namespace bench = lbde::bench;
 namespace lb = lbde::lb;
 
+// A scene file timed as `lbde run` assembles it (--scene NAME=FILE, --scene-set NAME=key=value).
+struct UserScene {
+  std::string name, file;
+  std::vector<std::string> overrides;
+  double cells = 0;  // lattice nodes, read when registered
+};
+
 struct Settings {
+  std::vector<UserScene> scenes;
   bool smoke = false;
   std::string json_path = "lbde_bench.json";
   int max_threads = 2;
@@ -286,20 +294,28 @@ void register_lattices(const Settings& s) {
 }
 
 std::unique_ptr<bench::Scene> build_scene(const std::string& name, const Settings& s, int threads) {
+  for (const UserScene& u : s.scenes)
+    if (u.name == name) return bench::make_from_scene(u.name, u.file, u.overrides, threads);
   if (name == "channel") return s.smoke ? bench::make_channel(128, 32) : bench::make_channel(4096, 1024);
   if (name == "drag") return bench::make_drag(s.smoke ? 10 : 200);
   return s.smoke ? bench::make_het(300, 100, threads) : bench::make_het(600, 200, threads);
 }
 
 void register_scenes(const Settings& s, const char* pass) {
-  for (const std::string name : {"channel", "drag", "het"})
+  std::vector<std::string> names{"channel", "drag", "het"};
+  for (const UserScene& u : s.scenes) names.push_back(u.name);
+  for (const std::string& name : names)
     for (const int th : thread_counts(s))
       for (const bool split : {false, true}) {
-        // The HET engine is built with its thread count; the other scenes do not depend on it.
+        // Engines are built with their thread count; the built-in fluid scenes do not depend on it.
+        const UserScene* user = nullptr;
+        for (const UserScene& u : s.scenes)
+          if (u.name == name) user = &u;
         std::string key = "scene/" + name + "/" + pass;  // each pass from the initial state
-        if (name == "het") key.append("/").append(std::to_string(th));
-        // Lattice nodes of each scene (full sizes: channel 4096 x 1024, drag 4400 x 820, HET 600 x 200).
-        const double cells = s.smoke ? 1e4 : name == "channel" ? 4194304.0 : name == "drag" ? 3608000.0 : 120000.0;
+        if (name == "het" || user) key.append("/").append(std::to_string(th));
+        // Lattice nodes of each scene (full sizes: channel 4096 x 1024, drag 4400 x 820, HET-like 600 x 200).
+        const double cells = user ? user->cells
+                             : s.smoke ? 1e4 : name == "channel" ? 4194304.0 : name == "drag" ? 3608000.0 : 120000.0;
         // 20 repetitions of ~30 ms per pass: the cache-resident HET-like scene is the most exposed to
         // another tenant's bursts (its step time varied 2x between runs a minute apart).
         const Timing t = s.smoke ? Timing{1, 2} : Timing{20, iterations_for(cells, 5e7, 0.03)};
@@ -445,6 +461,20 @@ Settings parse(int& argc, char** argv) {
       s.max_threads = std::stoi(value("--max-threads"));
     else if (a == "--stream-mib" || a.rfind("--stream-mib=", 0) == 0)
       s.stream_mib = std::stod(value("--stream-mib"));
+    else if (a == "--scene" || a.rfind("--scene=", 0) == 0) {
+      const std::string v = value("--scene");
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--scene expects NAME=FILE, got '" + v + "'");
+      s.scenes.push_back({v.substr(0, eq), v.substr(eq + 1), {}, 0});
+    } else if (a == "--scene-set" || a.rfind("--scene-set=", 0) == 0) {
+      const std::string v = value("--scene-set");
+      const auto eq = v.find('=');
+      UserScene* u = nullptr;
+      for (UserScene& c : s.scenes)
+        if (eq != std::string::npos && c.name == v.substr(0, eq)) u = &c;
+      if (!u) throw std::invalid_argument("--scene-set expects NAME=key=value of a --scene given before, got '" + v + "'");
+      u->overrides.push_back(v.substr(eq + 1));
+    }
     else
       argv[out++] = argv[i];
   }
@@ -464,6 +494,14 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  for (UserScene& u : s.scenes) {  // a bad scene file fails here, with the loader's one line
+    try {
+      u.cells = double(bench::make_from_scene(u.name, u.file, u.overrides, 1)->nodes());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "lbde_bench: --scene %s: %s\n", u.name.c_str(), e.what());
+      return 2;
+    }
+  }
 
   json out;
   out["schema"] = "lbde_bench/1";

@@ -12,6 +12,7 @@
 #include "lb/boundary_wall.hpp"
 #include "lb/boundary_zou_he.hpp"
 #include "lb/equilibrium.hpp"
+#include "scene/scene.hpp"
 
 namespace lbde::bench {
 namespace {
@@ -53,7 +54,25 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 
 }  // namespace
 
+std::unique_ptr<Scene> make_from_scene(const std::string& name, const std::string& file,
+                                       const std::vector<std::string>& overrides, int threads) {
+  auto s = std::make_unique<Scene>();
+  s->name = name;
+  const scene::Scene sc = scene::load_scene(file, overrides);
+  s->model = std::make_unique<sim::Model>(sc, threads);
+  s->fluid = s->model->fluid();
+  s->engine = s->model->engine();
+  s->coupler = s->model->coupler();
+  s->uc = s->model->units();
+  if (!s->fluid) throw std::invalid_argument(file + ": the benchmark times scenes with a fluid");
+  return s;
+}
+
 void Scene::step() {
+  if (model) {
+    model->step();
+    return;
+  }
   if (coupler)
     coupler->step();
   else
@@ -74,7 +93,7 @@ std::unique_ptr<Scene> make_periodic(int nx, int ny, const std::string& collisio
   auto sweep = collision == "trt" ? lb::make_trt_sweep(0.8, 3.0 / 16, mode, isa) : lb::make_bgk_sweep(0.8, mode, isa);
   Boundaries b;
   b.push_back(std::make_unique<lb::PeriodicBoundary>(true, true));
-  s->fluid = std::make_unique<lb::Fluid>(nx, ny, std::move(sweep), std::move(b), 0.0, 0.0, storage);
+  s->fluid = s->own(std::make_unique<lb::Fluid>(nx, ny, std::move(sweep), std::move(b), 0.0, 0.0, storage));
   // A small shear wave keeps the state off equilibrium (values do not change the cost).
   s->fluid->init_equilibrium([&](int, int j, double& rho, double& ux, double& uy) {
     rho = 1.0;
@@ -93,7 +112,7 @@ std::unique_ptr<Scene> make_channel(int nx, int ny, lb::StoreMode mode, lb::Stor
   b.push_back(std::make_unique<lb::ZouHeBoundary>(
       lb::ZouHeBoundary::velocity(lb::Side::Left, parabola(ny, 0.05), std::vector<double>(std::size_t(ny), 0.0))));
   b.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::pressure(lb::Side::Right, 1.0)));
-  s->fluid = std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(0.8, mode), std::move(b), 0.0, 0.0, storage);
+  s->fluid = s->own(std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(0.8, mode), std::move(b), 0.0, 0.0, storage));
   s->fluid->init_equilibrium(1.0, 0.0, 0.0);
   return s;
 }
@@ -108,7 +127,7 @@ std::unique_ptr<Scene> make_drag(int diameter_nodes, lb::StoreMode mode) {
   const double lambda = 0.5 + 3.0 * nu * 0.05 / (u_max * h);
   auto s = std::make_unique<Scene>();
   s->name = "drag";
-  s->uc = std::make_unique<units::UnitConverter>(h, nu, lambda, 1000.0);
+  s->uc = s->own(std::make_unique<units::UnitConverter>(h, nu, lambda, 1000.0));
   const int nx = int(std::lround(L / h)), ny = int(std::lround(H / h));
   Boundaries b;
   b.push_back(std::make_unique<lb::WallBoundary>(lb::Side::Bottom));
@@ -116,15 +135,15 @@ std::unique_ptr<Scene> make_drag(int diameter_nodes, lb::StoreMode mode) {
   b.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::velocity(
       lb::Side::Left, parabola(ny, s->uc->velocity_to_lattice(u_max)), std::vector<double>(std::size_t(ny), 0.0))));
   b.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::pressure(lb::Side::Right, 1.0)));
-  s->fluid = std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(lambda, mode), std::move(b));
+  s->fluid = s->own(std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(lambda, mode), std::move(b)));
   s->fluid->init_equilibrium(1.0, 0.0, 0.0);
-  s->engine = std::make_unique<dem::Engine>(paper_material());
+  s->engine = s->own(std::make_unique<dem::Engine>(paper_material()));
   dem::DiskSpec disk;
   disk.x = cx, disk.y = cy, disk.radius = 0.5 * D, disk.density = 2650.0, disk.motion = dem::Motion::fixed;
   s->engine->add_disk(disk);
   coupling::CouplingOptions opt;
   opt.substeps = substeps_for(*s->engine, s->uc->dt());
-  s->coupler = std::make_unique<coupling::Coupler>(*s->fluid, *s->engine, *s->uc, opt);
+  s->coupler = s->own(std::make_unique<coupling::Coupler>(*s->fluid, *s->engine, *s->uc, opt));
   s->coupler->map();
   return s;
 }
@@ -136,19 +155,19 @@ std::unique_ptr<Scene> make_het(int nx, int ny, int dem_threads) {
   const double lx = nx * h, ly = ny * h;
   auto s = std::make_unique<Scene>();
   s->name = "het";
-  s->uc = std::make_unique<units::UnitConverter>(h, nu, 0.8, rho0);
+  s->uc = s->own(std::make_unique<units::UnitConverter>(h, nu, 0.8, rho0));
   Boundaries b;
   b.push_back(std::make_unique<lb::WallBoundary>(lb::Side::Bottom));
   b.push_back(std::make_unique<lb::WallBoundary>(lb::Side::Top));
   b.push_back(std::make_unique<lb::ZouHeBoundary>(
       lb::ZouHeBoundary::pressure(lb::Side::Left, s->uc->pressure_to_density(dp))));
   b.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::pressure(lb::Side::Right, 1.0)));
-  s->fluid = std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(0.8), std::move(b));
+  s->fluid = s->own(std::make_unique<lb::Fluid>(nx, ny, lb::make_bgk_sweep(0.8), std::move(b)));
   s->fluid->init_equilibrium(1.0, 0.0, 0.0);
 
   dem::EngineOptions eo;
   eo.num_threads = dem_threads;
-  s->engine = std::make_unique<dem::Engine>(paper_material(), eo);
+  s->engine = s->own(std::make_unique<dem::Engine>(paper_material(), eo));
   s->engine->add_wall(dem::Wall::bottom(0.0));
   s->engine->add_wall(dem::Wall::top(ly));
   // Hexagonal packing over the middle 60 % of the length, with a hole of a quarter of the height
@@ -171,7 +190,7 @@ std::unique_ptr<Scene> make_het(int nx, int ny, int dem_threads) {
   coupling::CouplingOptions opt;
   opt.radius_factor = 0.9;  // fluid passes between touching grains
   opt.substeps = substeps_for(*s->engine, s->uc->dt());
-  s->coupler = std::make_unique<coupling::Coupler>(*s->fluid, *s->engine, *s->uc, opt);
+  s->coupler = s->own(std::make_unique<coupling::Coupler>(*s->fluid, *s->engine, *s->uc, opt));
   s->coupler->map();
   return s;
 }
@@ -212,7 +231,7 @@ StepSplit SplitStepper::step() {
   const lb::Lattice& lat = f.lattice();
   const auto links_s = [&] { return s_.coupler ? s_.coupler->particle_boundary().apply_seconds() : 0.0; };
   // The phases of coupling::Coupler::step(), called as they are.
-  coupling::Coupler* c = s_.coupler.get();
+  coupling::Coupler* c = s_.coupler;
   const auto t0 = Clock::now();
   if (c) c->map();
   const auto t1 = Clock::now();

@@ -11,23 +11,47 @@
 #include "lb/collide_stream.hpp"
 #include "lb/fluid.hpp"
 #include "lb/populations.hpp"
+#include "sim/model.hpp"
 #include "units/unit_converter.hpp"
 
 namespace lbde::bench {
 
 struct Scene {
   std::string name;
-  std::unique_ptr<units::UnitConverter> uc;     // coupled scenes only
-  std::unique_ptr<lb::Fluid> fluid;
-  std::unique_ptr<dem::Engine> engine;          // coupled scenes only
-  std::unique_ptr<coupling::Coupler> coupler;   // coupled scenes only
+  // A scene from a scene file is assembled as `lbde run` assembles it (sim::Model); the built-in
+  // scenes below from their parts. Either way the parts are reached through these pointers.
+  std::unique_ptr<sim::Model> model;
+  const units::UnitConverter* uc = nullptr;  // coupled scenes only
+  lb::Fluid* fluid = nullptr;
+  dem::Engine* engine = nullptr;             // coupled scenes only
+  coupling::Coupler* coupler = nullptr;      // coupled scenes only
 
-  // One step: Coupler::step() when coupled, Fluid::step() otherwise.
+  // One step: sim::Model::step() for a scene file (sinks included), else Coupler::step() when
+  // coupled, Fluid::step() otherwise.
   void step();
+  // Keeps a part of a built-in scene alive with the scene; returns it.
+  template <class T>
+  T* own(std::unique_ptr<T> p) {
+    T* raw = p.get();
+    owned_.push_back(std::shared_ptr<void>(p.release(), [](void* q) { delete static_cast<T*>(q); }));
+    return raw;
+  }
   std::size_t nodes() const { return fluid->lattice().cells(); }
   std::size_t free_disks() const;
   long substeps() const { return coupler ? coupler->options().substeps : 0; }
+
+  ~Scene() {
+    while (!owned_.empty()) owned_.pop_back();  // the coupler before the engine and the fluid it refers to
+  }
+
+ private:
+  std::vector<std::shared_ptr<void>> owned_;  // built-in scenes: destroyed in reverse order of creation
 };
+
+// A scene file (with --set style overrides) assembled by sim::Model as `lbde run` does; the DE
+// engine gets `threads` (sim::decide_threads decides them in lbde run).
+std::unique_ptr<Scene> make_from_scene(const std::string& name, const std::string& file,
+                                       const std::vector<std::string>& overrides, int threads);
 
 // Doubly periodic lattice, fluid at rest with a small uniform velocity ("bgk" or "trt").
 // `storage`: in place (AA) or two lattices (lb::Storage); `mode`: the stores of a two-lattice sweep.

@@ -825,4 +825,9 @@ EngineStats Engine::stats() const {
   return s;
 }
 
+void Engine::set_num_threads(int n) {
+  threads_ = detail::effective_threads(n);
+  workers_ = detail::WorkersHandle(threads_);
+}
+
 }  // namespace lbde::dem

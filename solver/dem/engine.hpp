@@ -145,6 +145,9 @@ class Engine {
   /// One step of dt [s]. Throws TimeStepTooLarge if dt > safety * dt_crit and !force, and
   /// DivergenceError if the state becomes non-finite or runs away.
   void step(double dt, bool force = false);
+  /// The threads of the later steps (at most n; results do not depend on it). Not during a step.
+  void set_num_threads(int n);
+  int num_threads() const { return threads_; }
   /// n steps of dt [s] (as n calls of step, same results); with several threads the steps run in
   /// one parallel region, so each pass costs a round trip between the threads, not a fork and join.
   void run(long n, double dt, bool force = false);

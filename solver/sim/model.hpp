@@ -34,6 +34,7 @@ class Model {
   const lb::Fluid* fluid() const { return fluid_.get(); }
   dem::Engine* engine() { return engine_.get(); }
   const dem::Engine* engine() const { return engine_.get(); }
+  coupling::Coupler* coupler() { return coupler_.get(); }
   const coupling::Coupler* coupler() const { return coupler_.get(); }
   const units::UnitConverter* units() const { return uc_.get(); }
   std::size_t lattice_cells() const { return fluid_ ? fluid_->lattice().cells() : 0; }

@@ -176,6 +176,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       throw d;
     }
     res.step_time_s += seconds_since(ts);
+    if (opt.after_step) opt.after_step();
     const long long s = model.steps();
     bool last = s == target;
     if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);
@@ -226,6 +227,7 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
   st.res.interrupted = false;
   while (st.mean.count() < steps) {
     model.step();
+    if (opt.after_step) opt.after_step();
     st.mean.add(model);
     if (st.mean.count() == steps) break;
     const bool stopping = stop_requested(opt);

@@ -64,6 +64,8 @@ struct LoopOptions {
   long long checkpoint_every = 0;
   double checkpoint_seconds = 0;
   std::function<void(const LoopState&)> checkpoint;
+  // Called after every step of both phases (lbde run: the thread governor, sim/threads.hpp).
+  std::function<void()> after_step;
 };
 
 // Steps until the stopping rule holds, the reporters observing every step. A stop request ends the

@@ -21,3 +21,72 @@ void apply_threads(const ThreadSetting& s) {
 }
 
 }  // namespace lbde::sim
+
+#include <sched.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace lbde::sim {
+namespace {
+
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+int runnable_on_machine() {  // /proc/stat: "procs_running N" (this process's runnable threads included)
+  std::ifstream f("/proc/stat");
+  std::string key;
+  long long v = 0;
+  while (f >> key) {
+    if (key == "procs_running" && f >> v) return int(v);
+    f.ignore(1 << 16, '\n');
+  }
+  return -1;
+}
+
+int runnable_here() {  // this process's threads in state R (/proc/self/task/*/stat, third field)
+  int n = 0;
+  std::error_code ec;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::ifstream f(t.path() / "stat");
+    std::string line;
+    std::getline(f, line);
+    const auto close = line.rfind(')');  // the name, in parentheses, may hold spaces
+    if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'R') ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+ThreadGovernor::ThreadGovernor(int max_threads, double period)
+    : max_(std::max(1, max_threads)), current_(max_), fewest_(max_), period_(period) {
+  cpu_set_t set;
+  cpus_ = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : max_;
+}
+
+int ThreadGovernor::poll() {
+  if (max_ < 2) return current_;
+  const double t = now_s();
+  if (t < next_) return current_;
+  next_ = t + period_;
+  const int all = runnable_on_machine();
+  if (all < 0) return current_;
+  const int others = std::max(0, all - runnable_here());
+  const int want = std::clamp(cpus_ - others, 1, max_);
+  if (want == current_) {
+    pending_ = -1;
+  } else if (want == pending_) {  // the second poll in a row that says so
+    if (want < current_) ++reductions_;
+    current_ = want;
+    fewest_ = std::min(fewest_, want);
+    pending_ = -1;
+  } else {
+    pending_ = want;
+  }
+  return current_;
+}
+
+}  // namespace lbde::sim

@@ -19,3 +19,31 @@ ThreadSetting decide_threads(int cli, int scene);
 void apply_threads(const ThreadSetting& s);
 
 }  // namespace lbde::sim
+
+namespace lbde::sim {
+
+/// Keeps a multi-threaded run from collapsing when other processes hold some of the machine's
+/// CPUs: a step of N threads synchronises them many times, and a thread that waits for a partner
+/// the scheduler has put aside loses a time slice each time. Every `period` seconds poll() counts
+/// the runnable threads of other processes (/proc/stat procs_running less this process's runnable
+/// threads) and returns the threads to use: the CPUs they leave free, between 1 and the setting.
+/// A change needs two polls in a row that agree. Results do not depend on it (the partitions of
+/// every parallel loop are fixed), only the speed.
+class ThreadGovernor {
+ public:
+  explicit ThreadGovernor(int max_threads, double period = 0.25);
+  /// The threads for the next steps; cheap except every `period` seconds (two small /proc reads).
+  int poll();
+  int current() const { return current_; }
+  long long reductions() const { return reductions_; }  // times the count went below the setting
+  int fewest() const { return fewest_; }
+
+ private:
+  int max_, current_, pending_ = -1, fewest_;
+  long long reductions_ = 0;
+  double period_;
+  double next_ = 0;  // steady-clock seconds of the next look
+  int cpus_;
+};
+
+}  // namespace lbde::sim

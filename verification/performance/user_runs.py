@@ -1,0 +1,193 @@
+"""Runs as users run them: whole `lbde run` commands of coupled scenes, their periodic lattices and
+their neighbours, timed through summary.json (steps per second, the coupler's step split).
+
+Scenes
+    het        the real Hole Erosion Test scene of validation/het (scene.toml): packed, drilled and
+               bonded by run_het.prepare_sample (seed 2011), C/d = 1.01 N/m, dP = 0.2 Pa, every
+               output off but the time series;
+    het_like_yade  scenes/het_like_yade.toml: the size of YADE's HET-like LBM example (400 x 200,
+               264 bonded disks of radius 5 h, radius factor 0.7, lambda 1.0, 10 DE sub-steps);
+    and for each a doubly periodic BGK lattice of the same size, lambda and viscosity (the
+    reference of its lattice part), run in the same session.
+
+Measured (never judged)
+    one thread and two threads alone; two `--threads 1` runs side by side (each against one
+    alone); a 2-thread run while another process holds one core, against a 1-thread run beside
+    the same process. Each figure is the best of REPEATS runs (full mode).
+"""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+
+REPEATS = {"gate": 1, "full": 3}
+STEPS = {"gate": {"het": 10, "het_like_yade": 20, "periodic": 20},
+         "full": {"het": 1000, "het_like_yade": 2000, "periodic": 2000}}
+QUIET_OUTPUT = ["output.vtk=false", "output.fields_csv=false", "output.fields_csv_every=0",
+                "output.particle_series_every=0", "output.monitor_every=1000", "output.forces_every=1000"]
+
+PERIODIC = """[domain]
+lx = {lx!r}
+ly = {ly!r}
+h = {h!r}
+[fluid]
+nu = {nu!r}
+[collision]
+model = "bgk"
+lambda = {lam!r}
+[boundary.left]
+type = "periodic"
+[boundary.right]
+type = "periodic"
+[boundary.bottom]
+type = "periodic"
+[boundary.top]
+type = "periodic"
+[run]
+steps = 100
+[output]
+vtk = false
+fields_csv = false
+monitor_every = 1000
+"""
+
+
+def het_scene(lbde: str, work: Path) -> tuple[Path, list]:
+    """The HET scene of validation/het with its packed, drilled, bonded sample."""
+    sys.path.insert(0, str(ROOT / "validation" / "het"))
+    import run_het  # noqa: E402
+    sample_dir = work / "het_sample"
+    sample_dir.mkdir(parents=True, exist_ok=True)
+    info = sample_dir / "sample.json"
+    if info.is_file():
+        sample = json.loads(info.read_text())
+    else:
+        sample = run_het.prepare_sample(lbde, sample_dir.resolve(), run_het.L_BOX, run_het.L_BOX / 3.0)
+        sample.pop("packing", None)
+        info.write_text(json.dumps(sample))
+    C, dP, l = 1.01, run_het.DP_PAPER, sample["l"]
+    sets = [f"dem.particles_csv={(sample_dir / 'particles.csv').resolve()}", f"dem.cn_over_d={-C!r}",
+            f"dem.cs_over_d={C!r}", f"boundary.left.pressure={dP!r}", f"fluid.pressure={dP!r}",
+            f"fluid.pressure_gradient=[{-dP / l!r}, 0.0]", *run_het.geometry_sets(sample), "--unset=run.time"]
+    return run_het.HERE / "scene.toml", sets
+
+
+def periodic_scene(work: Path, name: str, summary: dict) -> Path:
+    """A doubly periodic BGK lattice of the size, h, lambda and viscosity of a run's summary."""
+    sc = summary["scene"]
+    lat = summary["lattice"]
+    text = PERIODIC.format(lx=lat["nx"] * lat["h"], ly=lat["ny"] * lat["h"], h=lat["h"], nu=sc["fluid"]["nu"],
+                           lam=sc["collision"]["lambda"])
+    path = work / f"periodic_{name}.toml"
+    path.write_text(text)
+    return path
+
+
+def command(lbde, scene, sets, out, threads, steps):
+    """`lbde run`; an entry "--unset=KEY" of sets is an --unset, every other one a --set."""
+    cmd = [str(lbde), "run", str(scene), "--out", str(out), "--threads", str(threads), "--quiet"]
+    for s in sets:
+        cmd += ["--unset", s[len("--unset="):]] if s.startswith("--unset=") else ["--set", s]
+    return cmd + ["--set", f"run.steps={steps}"]
+
+
+def finish(proc, out: Path) -> dict:
+    _, err = proc.communicate()
+    if proc.returncode != 0:
+        raise RuntimeError(f"lbde run exited {proc.returncode}: {err.strip()[-300:]}")
+    return json.loads((out / "summary.json").read_text())
+
+
+def run_once(lbde, scene, sets, out, threads, steps) -> dict:
+    proc = subprocess.Popen(command(lbde, scene, sets, out, threads, steps), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    return finish(proc, out)
+
+
+def best(runs: list) -> dict:
+    return max(runs, key=lambda s: s["steps_per_s"])
+
+
+def figures_of(s: dict) -> dict:
+    """Per-step figures of one run's summary.json."""
+    f = {"steps/s": s["steps_per_s"], "MLUPS": s.get("mlups", float("nan")),
+         "ms per step": 1e3 / s["steps_per_s"] if s["steps_per_s"] else float("nan"),
+         "threads": s["threads"]}
+    ms = s.get("step_parts_ms_per_step")
+    if ms:
+        f.update({f"{k} ms": v for k, v in ms.items() if k != "total"})
+        parts = s["step_parts_s"]
+        disks = s["dem"]["particles"]
+        f["DE disk-steps/s"] = disks * parts["dem_steps"] / parts["dem"] if parts["dem"] > 0 else float("nan")
+    return f
+
+
+def measure(lbde: str, work: Path, mode: str) -> dict:
+    """Every measurement of the module; returns {"runs": [...], "side_by_side": [...], "busy": [...]}."""
+    work.mkdir(parents=True, exist_ok=True)
+    reps, steps = REPEATS[mode], STEPS[mode]
+    scenes = {"het": het_scene(lbde, work),
+              "het_like_yade": (HERE / "scenes" / "het_like_yade.toml", list(QUIET_OUTPUT))}
+    scenes["het"] = (scenes["het"][0], scenes["het"][1] + QUIET_OUTPUT)
+    runs, side, busy = [], [], []
+    for name, (scene, sets) in scenes.items():
+        alone = {}
+        for t in (1, 2):
+            alone[t] = best([run_once(lbde, scene, sets, work / f"{name}_t{t}_{k}", t, steps[name])
+                             for k in range(reps)])
+            per_path = periodic_scene(work, name, alone[t])
+            per = best([run_once(lbde, per_path, [], work / f"periodic_{name}_t{t}_{k}", t, steps["periodic"])
+                        for k in range(reps)])
+            row = {"scene": name, **figures_of(alone[t]), "periodic MLUPS": per["mlups"],
+                   "/ periodic": alone[t]["mlups"] / per["mlups"]}
+            if "fluid_step ms" in row:  # the lattice part: nodes / fluid-step time against the periodic lattice
+                cells = alone[t]["lattice"]["nx"] * alone[t]["lattice"]["ny"]
+                row["lattice part MLUPS"] = cells / (row["fluid_step ms"] * 1e-3) / 1e6
+                row["lattice part / periodic"] = row["lattice part MLUPS"] / per["mlups"]
+            runs.append(row)
+        # Two --threads 1 runs side by side, each against one alone.
+        best_pair = None
+        for k in range(reps):
+            outs = [work / f"{name}_pair{k}_{i}" for i in (0, 1)]
+            procs = [subprocess.Popen(command(lbde, scene, sets, o, 1, steps[name]), stdout=subprocess.PIPE,
+                                      stderr=subprocess.PIPE, text=True) for o in outs]
+            pair = [finish(p, o) for p, o in zip(procs, outs)]
+            if best_pair is None or min(s["steps_per_s"] for s in pair) > min(s["steps_per_s"] for s in best_pair):
+                best_pair = pair
+        side.append({"scene": name, "alone steps/s": alone[1]["steps_per_s"],
+                     "side by side steps/s": [s["steps_per_s"] for s in best_pair],
+                     "kept": min(s["steps_per_s"] for s in best_pair) / alone[1]["steps_per_s"]})
+        # Another process holds one core (a 1-thread periodic run longer than the measured one).
+        rates = {}
+        for t in (1, 2):
+            got = []
+            for k in range(reps):
+                hog_out = work / f"hog_{name}_{t}_{k}"
+                hog = subprocess.Popen(command(lbde, periodic_scene(work, name, alone[1]), [], hog_out, 1, 10 ** 7),
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                time.sleep(0.3)
+                try:
+                    got.append(run_once(lbde, scene, sets, work / f"{name}_busy_t{t}_{k}", t, steps[name]))
+                finally:
+                    hog.terminate()
+                    hog.wait()
+            rates[t] = best(got)["steps_per_s"]
+        busy.append({"scene": name, "1 thread steps/s": rates[1], "2 threads steps/s": rates[2],
+                     "2 / 1": rates[2] / rates[1]})
+    return {"runs": runs, "side_by_side": side, "busy": busy}
+
+
+def main():  # by hand: user_runs.py LBDE WORK [gate|full]
+    print(json.dumps(measure(sys.argv[1], Path(sys.argv[2]), sys.argv[3] if len(sys.argv) > 3 else "full"),
+                     indent=1, default=lambda v: None if isinstance(v, float) and math.isnan(v) else v))
+
+
+if __name__ == "__main__":
+    main()

@@ -63,6 +63,9 @@ sys.path.insert(0, str(HERE.parent))
 from harness import cli, figures, report  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
+sys.path.insert(0, str(HERE))
+import user_runs  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402  (figures set the Agg backend)
 
 CASE = "benchmark"
@@ -78,6 +81,16 @@ TARGET_HET_LATTICE = 0.70   # HET-like lattice part >= 70 % of the periodic kern
 TARGET_DEM_1 = 1.5e7        # disk-steps/s, 1e4 bonded disks, one core
 TARGET_DEM_2 = 3.0e7        # disk-steps/s, 1e4 bonded disks, two cores
 TARGET_DEM_SPREAD = 0.25    # cost per disk-step from 1e3 to 1e5 disks within 25 %
+# Through `lbde run`, one thread, same-run ratios (user_runs.py; issue "every run as fast as the
+# benchmark says"): the YADE-sized scene's MLUPS against its periodic lattice; the real HET scene's
+# lattice part against its periodic lattice, its DE part, its whole step; two threads; neighbours.
+TARGET_USER_YADE = 0.70
+TARGET_USER_HET_LATTICE = 0.80
+TARGET_USER_HET_DEM = 3.0e7    # disk-steps/s
+TARGET_USER_HET_STEP_MS = 1.0  # ms per LB step, one thread
+TARGET_USER_SPEEDUP = 1.6      # two threads against one, each scene
+TARGET_USER_SIDE = 0.90        # two --threads 1 runs side by side: each keeps 90 % of one alone
+TARGET_USER_BUSY = 1.0         # a 2-thread run beside a process holding a core: not slower than 1 thread
 
 REFERENCE = {
     "description": "Measured throughput of the solver's kernels against the machine's measured "
@@ -178,12 +191,66 @@ def run_bench(args):
     out = args.work / "lbde_bench.json"
     log = args.work / "lbde_bench.log"
     cmd = [str(exe), "--json", str(out)] + (["--smoke"] if args.mode == "gate" else [])
+    # the users' scenes, assembled as lbde run assembles them (the run keys stay the scene's)
+    for name, (scene, sets) in user_runs.scenes(str(args.lbde), args.work / "user_runs").items():
+        cmd += ["--scene", f"{name}={scene}"]
+        cmd += [f"--scene-set={name}={x}" for x in sets if not x.startswith("--unset=")]
     with open(log, "w") as f:
         proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT,
                               timeout=900 if args.mode == "gate" else 7200)
     if not out.is_file():
         raise RuntimeError(f"lbde_bench wrote no JSON (exit {proc.returncode}); log: {log}")
     return exe, cmd, proc.returncode, json.loads(out.read_text()), out
+
+
+def user_tables(m):
+    """Tables and target rows of user_runs.measure (runs through lbde run)."""
+    runs = [{"N": r["threads"], **r} for r in m["runs"]]
+    side = [{"N": 1, "scene": r["scene"], "alone steps/s": r["alone steps/s"],
+             "side by side steps/s": r["side by side steps/s"], "kept (slower of the two / alone)": r["kept"]}
+            for r in m["side_by_side"]]
+    busy = [{"N": 2, **r} for r in m["busy"]]
+    variants = [
+        {"name": "Runs through lbde run (N = threads; best of the repetitions; parts from summary.json "
+                 "step_parts_ms_per_step; periodic = the doubly periodic BGK lattice of the same size, run "
+                 "in the same session)", "rows": runs},
+        {"name": "Two lbde run --threads 1 side by side, each against one alone", "rows": side},
+        {"name": "lbde run beside another process holding one core (a 1-thread periodic run): 2 threads "
+                 "against 1 thread", "rows": busy}]
+    t = []
+
+    def target(text, value, limit, met):
+        t.append({"N": 1, "target": text, "measured": value, "limit": limit, "met": bool(met),
+                  "CPU-share corrected": None})
+
+    by = {(r["scene"], r["threads"]): r for r in m["runs"]}
+    if ("het_like_yade", 1) in by:
+        v = by[("het_like_yade", 1)]["/ periodic"]
+        target("lbde run, YADE-sized HET-like scene, 1 thread: MLUPS / periodic lattice", v,
+               f">= {TARGET_USER_YADE}", v >= TARGET_USER_YADE)
+    if ("het", 1) in by:
+        h = by[("het", 1)]
+        v = h.get("lattice part / periodic", float("nan"))
+        target("lbde run, HET scene, 1 thread: lattice part MLUPS / periodic lattice", v,
+               f">= {TARGET_USER_HET_LATTICE}", v >= TARGET_USER_HET_LATTICE)
+        v = h.get("DE disk-steps/s", float("nan"))
+        target("lbde run, HET scene, 1 thread: DE sub-steps, disk-steps/s", v, f">= {TARGET_USER_HET_DEM:g}",
+               v >= TARGET_USER_HET_DEM)
+        v = h["ms per step"]
+        target("lbde run, HET scene, 1 thread: whole step, ms", v, f"<= {TARGET_USER_HET_STEP_MS}",
+               v <= TARGET_USER_HET_STEP_MS)
+    for name in user_runs.SCENES:
+        if (name, 1) in by and (name, 2) in by:
+            v = by[(name, 2)]["steps/s"] / by[(name, 1)]["steps/s"]
+            target(f"lbde run, {name}: 2 threads / 1 thread, steps/s", v, f">= {TARGET_USER_SPEEDUP}",
+                   v >= TARGET_USER_SPEEDUP)
+    for r in m["side_by_side"]:
+        target(f"lbde run, {r['scene']}: two --threads 1 runs side by side, each / one alone", r["kept"],
+               f">= {TARGET_USER_SIDE}", r["kept"] >= TARGET_USER_SIDE)
+    for r in m["busy"]:
+        target(f"lbde run, {r['scene']}: 2 threads / 1 thread beside a process holding a core", r["2 / 1"],
+               f">= {TARGET_USER_BUSY}", r["2 / 1"] >= TARGET_USER_BUSY)
+    return variants, t
 
 
 def gib(x):
@@ -287,7 +354,7 @@ def body(args):
 
     # Scenes: whole steps, ratios, split.
     rows, split_rows, split = [], [], {}
-    for name in ("channel", "drag", "het"):
+    for name in ("channel", "drag", "het", *user_runs.SCENES):
         for t in threads:
             b = find(data, "scene", scene=name, threads=t)
             s = find(data, "scene_split", scene=name, threads=t)
@@ -385,6 +452,9 @@ def body(args):
             scale(f"DEM {n} disks", dem.get((n, 1)), dem.get((n, 2)), "disk-steps/s")
     variants.append({"name": "Strong scaling 1 -> 2 threads (N = threads of the second column)", "rows": scaling})
 
+    user_variants, user_targets = user_tables(user_runs.measure(str(args.lbde), args.work / "user_runs", args.mode))
+    variants += user_variants
+    targets += user_targets
     if smoke:
         for r in targets:
             r["target"] += " [smoke sizes: not the target's conditions]"

@@ -27,6 +27,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 
+SCENES = ("het", "het_like_yade")
 REPEATS = {"gate": 1, "full": 3}
 STEPS = {"gate": {"het": 10, "het_like_yade": 20, "periodic": 20},
          "full": {"het": 1000, "het_like_yade": 2000, "periodic": 2000}}
@@ -77,6 +78,14 @@ def het_scene(lbde: str, work: Path) -> tuple[Path, list]:
             f"dem.cs_over_d={C!r}", f"boundary.left.pressure={dP!r}", f"fluid.pressure={dP!r}",
             f"fluid.pressure_gradient=[{-dP / l!r}, 0.0]", *run_het.geometry_sets(sample), "--unset=run.time"]
     return run_het.HERE / "scene.toml", sets
+
+
+def scenes(lbde: str, work: Path) -> dict:
+    """{name: (scene file, overrides)} of SCENES, outputs off."""
+    work.mkdir(parents=True, exist_ok=True)
+    het, het_sets = het_scene(lbde, work)
+    return {"het": (het, het_sets + QUIET_OUTPUT),
+            "het_like_yade": (HERE / "scenes" / "het_like_yade.toml", list(QUIET_OUTPUT))}
 
 
 def periodic_scene(work: Path, name: str, summary: dict) -> Path:
@@ -133,11 +142,8 @@ def measure(lbde: str, work: Path, mode: str) -> dict:
     """Every measurement of the module; returns {"runs": [...], "side_by_side": [...], "busy": [...]}."""
     work.mkdir(parents=True, exist_ok=True)
     reps, steps = REPEATS[mode], STEPS[mode]
-    scenes = {"het": het_scene(lbde, work),
-              "het_like_yade": (HERE / "scenes" / "het_like_yade.toml", list(QUIET_OUTPUT))}
-    scenes["het"] = (scenes["het"][0], scenes["het"][1] + QUIET_OUTPUT)
     runs, side, busy = [], [], []
-    for name, (scene, sets) in scenes.items():
+    for name, (scene, sets) in scenes(lbde, work).items():
         alone = {}
         for t in (1, 2):
             alone[t] = best([run_once(lbde, scene, sets, work / f"{name}_t{t}_{k}", t, steps[name])

@@ -9,9 +9,13 @@ as verification/dem/<case>/) holding a case.py is a case. Exit status is non-zer
 With --jobs N (default: one per core) N cases run at a time, each solver single-threaded
 (LBDE_THREADS=1) unless LBDE_THREADS is set; a case whose case.py holds the line
 `RUN_ALONE = True` (the benchmark: it measures speed) runs afterwards with nothing beside it.
+The longest cases start first, so that no core idles at the end while one long case runs on:
+the durations of the last run in this mode (DURATIONS in the reports folder), and for cases not
+timed yet the line `RUNS_LONG = True` in their case.py.
 """
 import argparse
 import concurrent.futures
+import json
 import os
 import subprocess
 import sys
@@ -26,6 +30,16 @@ from harness import index  # noqa: E402
 def discover() -> list:
     found = sorted(set(HERE.glob("*/case.py")) | set(HERE.glob("*/*/case.py")))
     return [p for p in found if "harness" not in p.parts]
+
+
+DURATIONS = "run_all_durations.json"  # {mode: {case: seconds}} of the last run, in the reports folder
+
+
+def expected_seconds(case: Path, mode: str, known: dict) -> float:
+    name = case.parent.relative_to(HERE).as_posix()
+    if name in known.get(mode, {}):
+        return known[mode][name]
+    return 1e9 if "\nRUNS_LONG = True" in case.read_text() else 0.0
 
 
 def runs_alone(case: Path) -> bool:
@@ -59,18 +73,28 @@ def main(argv=None) -> int:
         r = subprocess.run(cmd, env=dict(os.environ, MPLBACKEND="Agg") if alone else env,
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         sys.stdout.write(r.stdout)  # whole, so that parallel cases do not interleave
+        took = time.time() - t0
         print(f"run_all: {name}: {'PASS' if r.returncode == 0 else f'FAIL (exit {r.returncode})'} "
-              f"in {time.time() - t0:.1f} s", flush=True)
-        return name, r.returncode
+              f"in {took:.1f} s", flush=True)
+        return name, r.returncode, took
 
     cases = discover()
-    shared = [c for c in cases if not runs_alone(c)]
+    durations_file = Path(args.reports) / DURATIONS
+    try:
+        known = json.loads(durations_file.read_text())
+    except (OSError, ValueError):
+        known = {}
+    # longest first (a stable sort keeps the folder order among equals)
+    shared = sorted((c for c in cases if not runs_alone(c)), key=lambda c: -expected_seconds(c, args.mode, known))
     alone = [c for c in cases if runs_alone(c)]
     t_start = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         results = list(pool.map(run, shared))
     results += [run(c) for c in alone]
-    failed = [name for name, rc in results if rc != 0]
+    failed = [name for name, rc, _ in results if rc != 0]
+    known.setdefault(args.mode, {}).update({name: took for name, _, took in results})
+    Path(args.reports).mkdir(parents=True, exist_ok=True)
+    durations_file.write_text(json.dumps(known, indent=1, sort_keys=True) + "\n")
     print(f"run_all: {len(results)} cases in {time.time() - t_start:.0f} s ({jobs} at a time)")
     print(index.write_index(args.reports))
     if failed:

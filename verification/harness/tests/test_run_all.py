@@ -15,3 +15,13 @@ def test_discover_finds_the_fluid_cases_and_not_the_harness():
     names = {p.parent.relative_to(VERIFICATION).as_posix() for p in load_run_all().discover()}
     assert {"poiseuille", "couette", "zouhe_channel"} <= names
     assert not any(n.startswith("harness") for n in names)
+
+
+def test_longest_cases_start_first(tmp_path):
+    """Known durations order the cases (longest first); untimed cases marked RUNS_LONG lead the rest."""
+    m = load_run_all()
+    cases = {p.parent.relative_to(VERIFICATION).as_posix(): p for p in m.discover()}
+    known = {"full": {"poiseuille": 5.0, "couette": 50.0}}
+    assert m.expected_seconds(cases["couette"], "full", known) > m.expected_seconds(cases["poiseuille"], "full", known)
+    assert m.expected_seconds(cases["disk_torque"], "full", {}) > m.expected_seconds(cases["couette"], "full", known)
+    assert m.expected_seconds(cases["poiseuille"], "gate", known) == 0.0

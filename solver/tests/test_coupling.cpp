@@ -435,6 +435,48 @@ TEST(Coupling, SolidMapUpdatesMatchABruteForceMap) {
   }
 }
 
+// The incremental map (disks that moved less than their margin are not re-marked) gives the owners
+// and the changes of a full re-map after every update: overlapping disks, moves from 1e-13 to a
+// few nodes, disks at rest, circles through nodes (a margin of zero), a disk removed and back.
+TEST(Coupling, IncrementalSolidMapEqualsAFullReMap) {
+  const int nx = 60, ny = 50;
+  coupling::SolidMap inc(nx, ny), full(nx, ny);
+  full.set_incremental(false);
+  coupling::DiskGeometry g;
+  g.resize(40);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> X(4, nx - 5), Y(4, ny - 5), R(1.5, 5.0), U(0, 1);
+  for (std::size_t d = 0; d < g.size(); ++d) g.x[d] = X(rng), g.y[d] = Y(rng), g.r[d] = R(rng);
+  g.x[0] = 20.0, g.y[0] = 20.0, g.r[0] = 3.0;  // nodes (23, 20), (20, 23), ... lie on the circle
+  std::vector<coupling::NodeChange> ci, cf;
+  long skipped_possible = 0;
+  for (int move = 0; move < 200; ++move) {
+    if (move == 50) g.active[5] = 0;
+    if (move == 120) g.active[5] = 1;
+    inc.update(g, ci);
+    full.update(g, cf);
+    ASSERT_EQ(inc.owners(), full.owners()) << "update " << move;
+    ASSERT_EQ(ci.size(), cf.size()) << "update " << move;
+    for (std::size_t k = 0; k < ci.size(); ++k) {
+      EXPECT_EQ(ci[k].i, cf[k].i);
+      EXPECT_EQ(ci[k].j, cf[k].j);
+      EXPECT_EQ(ci[k].before, cf[k].before);
+      EXPECT_EQ(ci[k].after, cf[k].after);
+    }
+    for (std::size_t d = 0; d < g.size(); ++d) {
+      const double u = U(rng);
+      // most disks creep (down to round-off size), some rest, a few jump
+      const double step = u < 0.2 ? 0.0 : u < 0.9 ? std::pow(10.0, -13.0 + 11.0 * U(rng)) : 2.0 * U(rng);
+      skipped_possible += step < 1e-3;
+      const double a = 6.283185307179586 * U(rng);
+      g.x[d] = std::clamp(g.x[d] + step * std::cos(a), 3.0, nx - 4.0);
+      g.y[d] = std::clamp(g.y[d] + step * std::sin(a), 3.0, ny - 4.0);
+    }
+    if (move % 40 == 39) g.r[3] *= 1.0 + 1e-6;  // a radius change moves the circle too
+  }
+  EXPECT_GT(skipped_possible, 1000);
+}
+
 // The incremental link rebuild (only disks near a change are rescanned) finds exactly the links of a
 // full rebuild, with the same order, wall distances and fallbacks, after any sequence of moves.
 TEST(Coupling, IncrementalLinkRebuildEqualsAFullRebuild) {

@@ -112,7 +112,11 @@ const std::vector<KeySpec>& key_registry() {
       {"run.max_steps", "integer", "-", "10000000",
        "Step limit of a steady run; reaching it ends the run with converged = false."},
       {"run.divergence_every", "integer", "-", "200", "Steps between two scans for non-finite or runaway states."},
-      {"run.threads", "integer", "-", "0", "OpenMP threads (0: the OpenMP default)."},
+      {"run.threads", "integer", "-", "0",
+       "Threads of every parallel part of the run (lattice sweep, disk links, DE engine). Order: "
+       "`--threads N`, else this key, else OMP_NUM_THREADS, else the CPUs the process may use (0 here: "
+       "not set). summary.json states the count and its source; while other processes hold CPUs the run "
+       "uses fewer (summary.json threads_governor). Results do not depend on it."},
       // [output]
       {"output.vtk", "bool", "-", "true", "Write VTK snapshots (.vti in a .pvd series)."},
       {"output.vtk_every", "integer", "-", "0", "Steps between VTK snapshots (0: final state only)."},

@@ -45,7 +45,7 @@ CliArgs parse_cli(int argc, char** argv) {
       } catch (...) {
         throw std::invalid_argument("--threads expects a whole number, got '" + v + "'");
       }
-      if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+      if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0 (got " + v + ")");
     } else if (s == "--resume") {
       a.resume = true;
     } else if (s == "--quiet" || s == "-q") {

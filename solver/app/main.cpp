@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   try {
     args = parse_cli(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "lbde: error: %s\n%s", e.what(), usage());
+    std::fprintf(stderr, "lbde: error: %s (lbde --help: usage)\n", e.what());  // one line; usage with --help only
     return kBadInput;
   }
   try {

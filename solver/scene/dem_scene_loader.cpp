@@ -4,13 +4,17 @@
 #include <filesystem>
 #include <sstream>
 
+#include "dem/divergence.hpp"
+#include "dem/mass_convention.hpp"
 #include "scene/dem_scene.hpp"
 #include "units/lattice_limits.hpp"
 
 namespace lbde::scene {
 namespace {
 
-constexpr double kMaxInitialOverlap = 0.05;  // of the radius: beyond, the linear contact law is out of its range
+constexpr double kMaxInitialOverlap = 0.05;  // default dem.max_initial_overlap, of the smaller radius
+// dem.max_initial_overlap stays below the overlap at which the engine stops a run as diverged.
+const double kOverlapCeiling = dem::DivergenceLimits{}.max_overlap_ratio;
 constexpr double kMinDiskNodes = 4.0;        // lattice nodes across a disk (coupled scenes), as the fluid sees it
 using units::kMaxDiskSpeed;                 // initial / imposed disk surface speed, in units of C = h/dt
 
@@ -21,19 +25,14 @@ std::string fmt(double v) {
   return o.str();
 }
 
-// The key a message about disk p names, and where it came from if that is a CSV row.
-std::string disk_key(const ParticleSpec& p, const char* field) {
-  return p.origin.rfind("particles.", 0) == 0 ? p.origin + "." + field : "dem.particles_csv";
-}
-std::string disk_where(const ParticleSpec& p) {
-  return p.origin.rfind("particles.", 0) == 0 ? "" : " (" + p.origin + ")";
-}
+std::string disk_key(const ParticleSpec& p, const char* field) { return particle_key(p, field); }
+std::string disk_where(const ParticleSpec& p) { return particle_where(p); }
 
-// Two disks overlapping by more than kMaxInitialOverlap of the smaller radius at the start (as for the
+// Two disks overlapping by more than dem.max_initial_overlap of the smaller radius at the start (as for the
 // walls): the linear contact law is far outside its range, the stored elastic energy throws the disks
 // apart (beyond 50 % the engine stops at step 0 as a divergence). Pairs of which neither disk is free
 // exert no motion and are allowed (e.g. a fixed obstacle made of overlapping disks). Sweep over x.
-void check_initial_overlaps(TomlReader& r, const std::vector<ParticleSpec>& ps) {
+void check_initial_overlaps(TomlReader& r, const std::vector<ParticleSpec>& ps, double limit) {
   std::vector<std::size_t> order(ps.size());
   for (std::size_t k = 0; k < ps.size(); ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ps[a].x - ps[a].radius < ps[b].x - ps[b].radius; });
@@ -45,14 +44,15 @@ void check_initial_overlaps(TomlReader& r, const std::vector<ParticleSpec>& ps) 
       if (a.motion != "free" && b.motion != "free") continue;
       const double overlap = a.radius + b.radius - std::hypot(a.x - b.x, a.y - b.y);
       const double rmin = std::min(a.radius, b.radius);
-      if (overlap <= kMaxInitialOverlap * rmin * (1.0 + 1e-9)) continue;
+      if (overlap <= limit * rmin * (1.0 + 1e-9)) continue;
       const std::size_t later = std::max(order[ia], order[ib]), earlier = std::min(order[ia], order[ib]);
       const ParticleSpec& q = ps[later];
       r.fail(disk_key(q, "x"), "disk at (" + fmt(q.x) + ", " + fmt(q.y) + ") m" + disk_where(q) + " overlaps disk " +
                                    std::to_string(earlier) + disk_where(ps[earlier]) + " by " + fmt(overlap) + " m = " +
                                    fmt(100 * overlap / rmin) + " % of the smaller radius, more than " +
-                                   fmt(100 * kMaxInitialOverlap) +
-                                   " %: far beyond the contact law's range; move the disks apart");
+                                   fmt(100 * limit) +
+                                   " % (dem.max_initial_overlap): far beyond the contact law's range; move the "
+                                   "disks apart or raise dem.max_initial_overlap (below " + fmt(kOverlapCeiling) + ")");
     }
   }
 }
@@ -83,6 +83,7 @@ void read_particle_table(TomlReader& r, std::size_t k, ParticleSpec& p) {
   r.require(p.radius > 0, b + ".radius", "must be > 0 (got " + fmt(p.radius) + ")");
   if (auto d = r.number(b + ".density")) {
     p.density = *d;
+    p.density_given = true;
     r.require(p.density > 0, b + ".density", "must be > 0");
   }
   p.velocity = r.vec2(b + ".velocity", {0, 0});
@@ -90,7 +91,35 @@ void read_particle_table(TomlReader& r, std::size_t k, ParticleSpec& p) {
   p.motion = r.string(b + ".motion", "free", {"free", "fixed", "imposed"});
 }
 
+// The mass and moment of inertia of every disk, and its contact frequency squared w^2 = kn (1/m + r^2/I)
+// (the critical step is 2/w, dem/critical_step.cpp) with a margin of 64 for the neighbours and the
+// damping factor there, must be ordinary floating-point numbers: a density of 1e-300 kg/m^3 makes
+// w^2 overflow, and the critical step then reads as unbounded. Named on the density the disk took.
+void check_disk_masses(TomlReader& r, const DemSpec& d) {
+  const auto conv = d.mass_convention == "sphere" ? dem::MassConvention::sphere : dem::MassConvention::disk;
+  for (const auto& p : d.particles) {
+    const auto mp = dem::mass_properties(conv, p.radius, p.density, d.thickness);
+    const double kn = d.kn_over_d * 2.0 * p.radius;  // kn = (kn/d) d with d = 2 r (paper 2.1)
+    const double w2 = kn * (1.0 / mp.mass + p.radius * p.radius / mp.inertia);
+    if (std::isnormal(mp.mass) && std::isnormal(mp.inertia) && std::isnormal(w2) && std::isfinite(64.0 * w2)) continue;
+    const std::string key = p.origin.rfind("particles.", 0) == 0
+                                ? (p.density_given ? p.origin + ".density" : "dem.density")
+                                : (p.density_given ? "dem.particles_csv" : "dem.density");
+    r.fail(key, "disk of radius " + fmt(p.radius) + " m" + disk_where(p) + " with density " + fmt(p.density) +
+                    " kg/m^3 has mass " + fmt(mp.mass) + " kg (" + d.mass_convention +
+                    " convention) and contact frequency^2 kn (1/m + r^2/I) = " + fmt(w2) +
+                    " 1/s^2: outside the floating-point range; give a physical density");
+  }
+}
+
 }  // namespace
+
+std::string particle_key(const ParticleSpec& p, const char* field) {
+  return p.origin.rfind("particles.", 0) == 0 ? p.origin + "." + field : "dem.particles_csv";
+}
+std::string particle_where(const ParticleSpec& p) {
+  return p.origin.rfind("particles.", 0) == 0 ? "" : " (" + p.origin + ")";
+}
 
 void read_dem(TomlReader& r, Scene& sc) {
   DemSpec& d = sc.dem;
@@ -109,6 +138,10 @@ void read_dem(TomlReader& r, Scene& sc) {
   d.safety = r.number("dem.safety", 0.8);
   r.require(d.safety > 0 && d.safety <= 1, "dem.safety", "must be in (0, 1]");
   d.force_dt = r.boolean("dem.force_dt", false);
+  d.max_initial_overlap = r.number("dem.max_initial_overlap", kMaxInitialOverlap);
+  r.require(d.max_initial_overlap >= 0 && d.max_initial_overlap < kOverlapCeiling, "dem.max_initial_overlap",
+            "must be in [0, " + fmt(kOverlapCeiling) + ") (got " + fmt(d.max_initial_overlap) +
+                "; the engine stops a run as diverged at an overlap of " + fmt(kOverlapCeiling) + " of the smaller radius)");
   d.bond_at_start = r.boolean("dem.bond_at_start", false);
   if (d.bond_at_start) {
     d.bond_tolerance = r.number("dem.bond_tolerance", 0.0);
@@ -127,10 +160,20 @@ void read_dem(TomlReader& r, Scene& sc) {
   if (!d.particles_csv.empty()) {
     std::filesystem::path path(d.particles_csv);
     if (path.is_relative()) path = std::filesystem::path(r.file()).parent_path() / path;
-    for (const auto& p : read_particles_csv(path.string())) d.particles.push_back(p);
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!std::filesystem::exists(st))
+      r.fail("dem.particles_csv", path.string() + ": no such file");
+    if (std::filesystem::is_directory(st))
+      r.fail("dem.particles_csv", path.string() + " is a directory, not a particle CSV file");
+    for (auto p : read_particles_csv(path.string())) {
+      p.density_given = p.density > 0;
+      d.particles.push_back(p);
+    }
   }
   for (auto& p : d.particles)
     if (p.density == 0) p.density = d.density;
+  check_disk_masses(r, d);
   // Walls.
   const std::size_t nw = r.table_count("walls");
   for (std::size_t k = 0; k < nw; ++k) {
@@ -166,17 +209,21 @@ void read_dem(TomlReader& r, Scene& sc) {
     if (!(p.x >= 0 && p.x <= dom.lx && p.y >= 0 && p.y <= dom.ly))
       r.fail(key, "disk centre (" + fmt(p.x) + ", " + fmt(p.y) + ") m lies outside the domain [0, " + fmt(dom.lx) +
                       "] x [0, " + fmt(dom.ly) + "]" + where);
+    if (2.0 * p.radius > dom.lx || 2.0 * p.radius > dom.ly)
+      r.fail(disk_key(p, "radius"), "disk of radius " + fmt(p.radius) + " m" + where + " is larger than the domain [0, " +
+                                        fmt(dom.lx) + "] x [0, " + fmt(dom.ly) + "] m (diameter " + fmt(2.0 * p.radius) +
+                                        " m > " + fmt(std::min(dom.lx, dom.ly)) + " m)");
     for (std::size_t w = 0; w < d.walls.size(); ++w) {
       const auto& wl = d.walls[w];
       const double s = (p.x - wl.point[0]) * wl.normal[0] + (p.y - wl.point[1]) * wl.normal[1];
       // A small initial overlap is a prestressed contact; a large one is outside the linear law's range.
-      if (s < p.radius * (1.0 - kMaxInitialOverlap))
+      if (s < p.radius * (1.0 - d.max_initial_overlap))
         r.fail(key, "disk of radius " + fmt(p.radius) + " m at (" + fmt(p.x) + ", " + fmt(p.y) + ") overlaps walls." +
                         std::to_string(w) + " by " + fmt(p.radius - s) + " m, more than " +
-                        fmt(100 * kMaxInitialOverlap) + " % of its radius" + where);
+                        fmt(100 * d.max_initial_overlap) + " % of its radius (dem.max_initial_overlap)" + where);
     }
   }
-  check_initial_overlaps(r, d.particles);
+  check_initial_overlaps(r, d.particles, d.max_initial_overlap);
 }
 
 void read_coupling(TomlReader& r, Scene& sc) {

@@ -66,6 +66,10 @@ const std::vector<KeySpec>& key_registry() {
       {"dem.dt", "float", "s", "safety x critical step", "DE time step of a DEM-only scene (coupled scenes use coupling.substeps)."},
       {"dem.safety", "float", "-", "0.8", "A DE step above safety x critical step is refused (unless dem.force_dt)."},
       {"dem.force_dt", "bool", "-", "false", "Accept a DE step above the safe one (divergence detection still stops the run)."},
+      {"dem.max_initial_overlap", "float", "-", "0.05",
+       "Largest initial overlap accepted, as a fraction of the smaller radius (disk pairs with a free disk) or "
+       "of the radius (walls); in [0, 0.5). Raise it for dense packings from other codes (e.g. LAMMPS, "
+       "solver/scene/tools/lammps_to_particles.py), whose overlaps then start as prestressed contacts."},
       {"dem.bond_at_start", "bool", "-", "false", "Bond every pair in contact (or within dem.bond_tolerance) at the start; never later."},
       {"dem.bond_tolerance", "float", "m", "0", "Largest gap between two disks that dem.bond_at_start still bonds."},
       {"dem.bond_gap", "string", "-", "\"paper\"",
@@ -78,8 +82,11 @@ const std::vector<KeySpec>& key_registry() {
       {"particles.#.y", "float", "m", "required", "Centre y of a disk."},
       {"particles.#.radius", "float", "m", "required", "Radius of a disk."},
       {"particles.#.density", "float", "kg/m^3", "dem.density", "Density of a disk."},
-      {"particles.#.velocity", "float[2]", "m/s", "[0, 0]", "Initial (or imposed) velocity."},
-      {"particles.#.omega", "float", "rad/s", "0", "Initial (or imposed) angular velocity."},
+      {"particles.#.velocity", "float[2]", "m/s", "[0, 0]",
+       "Initial (or imposed) velocity. DEM-only scenes refuse a free disk with |v| dt > 0.5 r (the engine's "
+       "divergence limit of one step)."},
+      {"particles.#.omega", "float", "rad/s", "0",
+       "Initial (or imposed) angular velocity. DEM-only scenes refuse a free disk with |omega| r dt > 0.5 r."},
       {"particles.#.motion", "string", "-", "\"free\"",
        "\"free\" (Newton), \"fixed\" (never moves) or \"imposed\" (moves at velocity/omega whatever the forces)."},
       // [[walls]]
@@ -107,19 +114,26 @@ const std::vector<KeySpec>& key_registry() {
       {"run.time", "float", "s", "one of steps, time, steady_tol",
        "Physical time to simulate (rounded to whole steps; summary.json gives the exact time)."},
       {"run.steady_tol", "float", "-", "one of steps, time, steady_tol",
-       "Stop when max|u(t) - u(t - check_every)| / max|u(t)| < steady_tol."},
+       "Stop when max|m(t) - m(t - check_every)| / max|m(t)| < steady_tol, m(t) = (u(t) + u(t - 1)) / 2 the "
+       "two-step mean of the velocity field: the mean cancels the lattice's undamped period-2 ('staggered') "
+       "mode, which an impulsive start or a Zou-He side excites and which would otherwise keep the residual "
+       "far above steady_tol. summary.json gives the residual and the period-2 amplitude left at the stop, "
+       "period2_amplitude = max|u(t) - u(t - 1)| / 2 / max|m(t)|."},
       {"run.check_every", "integer", "-", "100", "Steps between two steady-state checks."},
       {"run.max_steps", "integer", "-", "10000000",
        "Step limit of a steady run; reaching it ends the run with converged = false."},
       {"run.divergence_every", "integer", "-", "200", "Steps between two scans for non-finite or runaway states."},
       {"run.threads", "integer", "-", "0", "OpenMP threads (0: the OpenMP default)."},
       // [output]
-      {"output.vtk", "bool", "-", "true", "Write VTK snapshots (.vti in a .pvd series)."},
+      {"output.vtk", "bool", "-", "true",
+       "Write VTK snapshots: fields_<step>.vti (step as 9 digits, e.g. fields_000000050.vti) listed in fields.pvd."},
       {"output.vtk_every", "integer", "-", "0", "Steps between VTK snapshots (0: final state only)."},
       {"output.fields_csv", "bool", "-", "true",
        "Write the final fields as fields_final.csv (x,y,ux,uy,rho,p,solid)."},
       {"output.fields_csv_every", "integer", "-", "0",
-       "Steps between field snapshots as CSV, fields_<step>.csv with the columns of fields_final.csv (0: off)."},
+       "Steps between field snapshots as CSV (0: off): fields_<step>.csv, the step as 9 digits (e.g. "
+       "fields_000000050.csv), with the columns of fields_final.csv. The final state is fields_final.csv "
+       "only (output.fields_csv), never a numbered file."},
       {"output.mean_last", "integer", "-", "0",
        "If > 0, the run goes on this many steps after its stopping point and writes fields_mean.csv, "
        "the fields averaged over them (an even count cancels the undamped period-2 'staggered' lattice "

@@ -20,6 +20,7 @@ struct SideSpec {
 struct DomainSpec {
   double lx = 0, ly = 0, h = 0;  // m
   int nx = 0, ny = 0;
+  std::string resolution_key;  // the one of domain.h, domain.nx, domain.ny the scene gave
 };
 
 struct FluidSpec {
@@ -65,6 +66,7 @@ struct OutputSpec {
 struct ParticleSpec {
   double x = 0, y = 0, radius = 0;  // m
   double density = 0;               // kg/m^3 (0: dem.density)
+  bool density_given = false;       // the disk's own density (a [[particles]] key or a CSV column)
   Vec2 velocity{0, 0};              // m/s
   double omega = 0;                 // rad/s
   std::string motion = "free";      // free | fixed | imposed
@@ -90,6 +92,7 @@ struct DemSpec {
   double dt = 0;           // s; 0: safety x critical step (DEM-only scenes)
   double safety = 0.8;
   bool force_dt = false;
+  double max_initial_overlap = 0.05;  // of the smaller radius (disk pairs) or the radius (walls)
   bool bond_at_start = false;
   double bond_tolerance = 0;  // m
   std::string bond_gap = "paper";

@@ -4,6 +4,7 @@
 #include "scene/scene.hpp"
 #include "scene/dem_scene.hpp"
 #include "scene/toml_reader.hpp"
+#include "units/unit_converter.hpp"
 
 namespace lbde::scene {
 namespace {
@@ -25,13 +26,16 @@ void read_domain(TomlReader& r, DomainSpec& d, bool lattice) {
   if (!lattice) return;  // a DEM-only scene has no lattice: h, nx, ny are not used
   const int given = int(r.has("domain.h")) + int(r.has("domain.nx")) + int(r.has("domain.ny"));
   if (given != 1) r.fail("domain.h", "give exactly one of domain.h, domain.nx, domain.ny (got " + std::to_string(given) + ")");
-  // Whole number of cells of size h along `len`, or a SceneError on `key`.
+  d.resolution_key = r.has("domain.h") ? "domain.h" : r.has("domain.nx") ? "domain.nx" : "domain.ny";
+  // Whole number of cells of size h along `len`, or a SceneError on `key` (a length that is no whole
+  // number of cells) or on the resolution key the scene gave (too many cells).
   auto cells = [&](double len, const std::string& key) {
     const double c = len / d.h;
     const double rc = std::round(c);
+    r.require(rc <= 1000000, d.resolution_key,
+              key + " / h = " + fmt(c) + " cells: more than 1e6 along one side");
     r.require(rc >= 1 && std::abs(c - rc) <= 1e-6 * rc, key,
               "length / h = " + fmt(c) + " is not a whole number of cells");
-    r.require(rc <= 1000000, key, "length / h = " + fmt(c) + " cells: more than 1e6 along one side");
     return int(rc);
   };
   if (auto h = r.number("domain.h")) {
@@ -51,7 +55,7 @@ void read_domain(TomlReader& r, DomainSpec& d, bool lattice) {
     d.h = d.ly / d.ny;
     d.nx = cells(d.lx, "domain.lx");
   }
-  r.require(double(d.nx) * d.ny <= 4e9, "domain.h", "lattice of " + std::to_string(d.nx) + " x " +
+  r.require(double(d.nx) * d.ny <= 4e9, d.resolution_key, "lattice of " + std::to_string(d.nx) + " x " +
                                                         std::to_string(d.ny) + " nodes is too large");
 }
 
@@ -115,6 +119,23 @@ void read_sides(TomlReader& r, std::array<SideSpec, 4>& sides) {
         r.fail(std::string("boundary.") + kSides[h] + ".type",
                std::string("Zou-He sides ") + kSides[v] + " and " + kSides[h] +
                    " meet at a corner, which has no defined closure; make one of them a wall or periodic");
+}
+
+// The lattice scales that viscosity, lambda and h give (dt = (lambda - 1/2) h^2 / (3 nu), paper 2.2,
+// through the one converter) must be ordinary floating-point numbers: a lambda such as 1e300 gives
+// C = h/dt ~ 1e-300 m/s, whose pressure unit rho0 c_s^2 underflows to 0, and every later check would
+// read NaN. Named on collision.lambda, the factor of dt that has no physical bound of its own.
+void check_lattice_scales(TomlReader& r, const Scene& sc) {
+  const units::UnitConverter uc(sc.domain.h, sc.fluid.nu, sc.collision.lambda, sc.fluid.rho0);
+  const double dt = uc.dt(), C = uc.lattice_speed(), p_unit = sc.fluid.rho0 * uc.sound_speed() * uc.sound_speed();
+  const double f_unit = uc.force_per_depth_to_si(1.0);
+  const bool ok = std::isnormal(dt) && std::isnormal(C) && std::isnormal(p_unit) && std::isnormal(f_unit) &&
+                  std::isnormal(uc.acceleration_to_lattice(1.0));
+  r.require(ok, "collision.lambda",
+            "lambda = " + fmt(sc.collision.lambda) + " with fluid.nu = " + fmt(sc.fluid.nu) + " m^2/s and h = " +
+                fmt(sc.domain.h) + " m gives dt = (lambda - 1/2) h^2 / (3 nu) = " + fmt(dt) + " s, C = h/dt = " +
+                fmt(C) + " m/s, pressure unit rho0 c_s^2 = " + fmt(p_unit) +
+                " Pa: lattice scales outside the floating-point range; bring lambda close to 1 (and check fluid.nu and h)");
 }
 
 // Pressure levels that are not a lattice state: a Zou-He pressure side, or the initial pressure field
@@ -234,6 +255,7 @@ Scene load_scene_table(toml::table root, const std::string& file, const std::vec
     read_collision(r, sc.collision);
     sc.acceleration = r.vec2("force.acceleration", {0, 0});
     read_sides(r, sc.sides);
+    check_lattice_scales(r, sc);
     check_pressure_levels(r, sc);
   }
   if (sc.dem.present) read_dem(r, sc);

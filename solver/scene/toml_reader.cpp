@@ -220,7 +220,17 @@ std::string first_leaf(const toml::node& node, const std::string& path, const Pr
 
 void TomlReader::check_known_keys() const {
   const std::string bad = first_leaf(root_, "", [](const std::string& p) { return find_key(p) == nullptr; });
-  if (!bad.empty()) fail(bad, "unknown key (see solver/scene/SCENE_KEYS.md for the keys)");
+  if (bad.empty()) return;
+  // A table (or inline table) where the registry has a value, e.g. `[fluid.nu]` or `nu = {a = 1}`:
+  // the key the user got wrong is the value's, not the unknown one inside the table.
+  for (auto dot = bad.find('.'); dot != std::string::npos; dot = bad.find('.', dot + 1)) {
+    const std::string prefix = bad.substr(0, dot);
+    if (const KeySpec* k = find_key(prefix)) {
+      const toml::node* n = lookup(prefix);
+      fail(prefix, std::string("expected ") + k->type + " (" + k->unit + "), got " + (n ? type_name(*n) : "a table"));
+    }
+  }
+  fail(bad, "unknown key (see solver/scene/SCENE_KEYS.md for the keys)");
 }
 
 void TomlReader::finish() const {

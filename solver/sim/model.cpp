@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "dem/divergence.hpp"
+#include "scene/dem_scene.hpp"
 #include "scene/scene_error.hpp"
 #include "sim/fluid_setup.hpp"
 
@@ -107,6 +109,32 @@ void Model::build_engine() {
       dt_dem_ = crit.dt_allowed;
     }
     dem_info_["dt"] = dt_dem_;
+    check_initial_steps();
+  }
+}
+
+// DEM-only scenes: a free disk whose initial speed carries it across more than the engine's divergence
+// limit of its radius in one step (|v| dt > f r), or turns it by more than f radians (|omega| r dt > f r),
+// would stop the run as diverged at step 1: refused as input, on the key that gave the speed.
+void Model::check_initial_steps() const {
+  const double f = dem::DivergenceLimits{}.max_step_displacement_ratio;
+  for (const auto& p : scene_.dem.particles) {
+    if (p.motion != "free") continue;
+    const double v = std::hypot(p.velocity[0], p.velocity[1]);
+    if (v * dt_dem_ > f * p.radius)
+      throw scene::SceneError(scene_.file, scene::particle_key(p, "velocity"),
+                              "disk of radius " + fmt6(p.radius) + " m" + scene::particle_where(p) + " moves |v| dt = " +
+                                  fmt6(v) + " m/s x " + fmt6(dt_dem_) + " s = " + fmt6(v * dt_dem_) +
+                                  " m in one DE step, more than " + fmt6(f) +
+                                  " of its radius (the engine's divergence limit): lower the speed below " +
+                                  fmt6(f * p.radius / dt_dem_) + " m/s (or dem.dt)");
+    if (std::abs(p.omega) * p.radius * dt_dem_ > f * p.radius)
+      throw scene::SceneError(scene_.file, scene::particle_key(p, "omega"),
+                              "disk of radius " + fmt6(p.radius) + " m" + scene::particle_where(p) +
+                                  " turns |omega| r dt = " + fmt6(std::abs(p.omega) * p.radius * dt_dem_) +
+                                  " m in one DE step (dt = " + fmt6(dt_dem_) + " s), more than " + fmt6(f) +
+                                  " of its radius (the engine's divergence limit): lower |omega| below " +
+                                  fmt6(f / dt_dem_) + " rad/s (or dem.dt)");
   }
 }
 

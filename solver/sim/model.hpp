@@ -56,6 +56,7 @@ class Model {
 
  private:
   void build_engine();
+  void check_initial_steps() const;
   std::uint8_t parts() const;  // bit 0 fluid, 1 engine, 2 coupler
   void apply_sinks();
   scene::Scene scene_;

@@ -5,6 +5,7 @@
 #include "scene/key_registry.hpp"
 #include "scene/scene_error.hpp"
 #include "sim/fluid_setup.hpp"
+#include "sim/memory_estimate.hpp"
 #include "sim/model.hpp"
 
 namespace lbde::app {
@@ -17,8 +18,11 @@ int cmd_info(const CliArgs& args) {
     std::fprintf(stderr, "lbde: error: %s\n", e.what());
     return kBadInput;
   }
+  const auto need = sim::estimate_memory(sc);
+  const auto have = sim::available_memory();
   std::unique_ptr<sim::Model> model;
   try {
+    sim::check_memory(sc, need, have);  // the model is built only if it fits
     model = std::make_unique<sim::Model>(sc);
   } catch (const scene::SceneError& e) {
     std::fprintf(stderr, "lbde: error: %s\n", e.what());
@@ -35,6 +39,9 @@ int cmd_info(const CliArgs& args) {
     std::printf("\n");
     if (d.contains("bonds_created")) std::printf("bonds at start   %zu\n", d["bonds_created"].get<std::size_t>());
   }
+  std::printf("memory estimate  %s of %s available (%s)\n", sim::format_bytes(need.total).c_str(),
+              sim::format_bytes(have.bytes).c_str(), have.from.c_str());
+  for (const auto& [what, bytes] : need.parts) std::printf("  %-30s %s\n", what.c_str(), sim::format_bytes(bytes).c_str());
   if (!model->fluid()) return kOk;
   const auto& uc = *model->units();
   const auto p = sim::lattice_params(sc, uc);
@@ -48,7 +55,7 @@ int cmd_info(const CliArgs& args) {
   std::printf("\nnu (lattice)     %.6g\n", p.nu_lattice);
   std::printf("u_ref            %.6g m/s (%s)\n", p.u_ref, p.u_ref_from.empty() ? "no velocity scale" : p.u_ref_from.c_str());
   std::printf("Mach u_ref/C     %.4g%s\n", p.mach, p.mach > 0.1 ? "  (above 0.1: compressibility error > 1%)" : "");
-  std::printf("Reynolds u_ref*ly/nu  %.4g\n", p.reynolds);
+  std::printf("Reynolds u_ref L/nu  %.4g (L = %.6g m: %s)\n", p.reynolds, p.reynolds_length, p.reynolds_length_from.c_str());
   const char* names[4] = {"left", "right", "bottom", "top"};
   for (int s = 0; s < 4; ++s) std::printf("boundary %-7s %s\n", names[s], sc.sides[s].type.c_str());
   return kOk;

@@ -13,6 +13,7 @@
 #include "io/particle_snapshot.hpp"
 #include "scene/scene_error.hpp"
 #include "sim/checkpoint.hpp"
+#include "sim/memory_estimate.hpp"
 #include "sim/snapshot.hpp"
 
 namespace lbde::app {
@@ -59,7 +60,14 @@ int cmd_run(const CliArgs& args) {
   std::unique_ptr<sim::Model> model;
   try {
     sc = scene::load_scene(args.scene, args.overrides, args.unsets);
-    model = std::make_unique<sim::Model>(sc);
+    const auto need = sim::estimate_memory(sc);
+    sim::check_memory(sc, need, sim::available_memory());  // before anything large is allocated
+    try {
+      model = std::make_unique<sim::Model>(sc);
+    } catch (const std::bad_alloc&) {  // the estimate fitted, the allocation did not
+      throw scene::SceneError(sc.file, sc.has_fluid ? sc.domain.resolution_key : "dem.particles_csv",
+                              "out of memory building the scene (estimated " + sim::format_bytes(need.total) + ")");
+    }
   } catch (const scene::SceneError& e) {
     std::fprintf(stderr, "lbde: error: %s\n", e.what());
     if (!args.resume) mark_stale_summary(args.out, e.what());

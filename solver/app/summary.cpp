@@ -10,7 +10,8 @@ namespace lbde::app {
 nlohmann::json lattice_json(const sim::LatticeParams& p) {
   nlohmann::json j = {{"nx", p.nx}, {"ny", p.ny}, {"h", p.h}, {"dt", p.dt}, {"C", p.C}, {"cs", p.cs},
                       {"tau", p.tau}, {"nu_lattice", p.nu_lattice}, {"u_ref", p.u_ref},
-                      {"u_ref_from", p.u_ref_from}, {"mach", p.mach}, {"reynolds", p.reynolds}};
+                      {"u_ref_from", p.u_ref_from}, {"mach", p.mach}, {"reynolds", p.reynolds},
+                      {"reynolds_length", p.reynolds_length}, {"reynolds_length_from", p.reynolds_length_from}};
   if (p.tau_minus > 0) j["tau_minus"] = p.tau_minus;
   return j;
 }
@@ -44,7 +45,13 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
   if (model.fluid()) {
     j["mlups"] = r.mlups;
     j["converged"] = r.converged;
-    j["residual"] = r.residual;
+    // Steady runs only (run.steady_tol); null in fixed-step runs, which never check.
+    j["residual"] = r.residual >= 0 ? nlohmann::json(r.residual) : nlohmann::json(nullptr);
+    if (model.scene().run.mode == scene::RunSpec::Mode::Steady)
+      j["steady_check"] = {{"compares", "max|m(t) - m(t - check_every)| / max|m(t)|, m(t) = (u(t) + 2 u(t-1) + u(t-2)) / 4 "
+                                        "(the mean of the two-step means at t and t-1)"},
+                           {"check_every", model.scene().run.check_every},
+                           {"period2_amplitude", r.period2 >= 0 ? nlohmann::json(r.period2) : nlohmann::json(nullptr)}};
   }
   add_disk_speed(j, r, model);
   if (const auto* e = model.engine()) {

@@ -7,7 +7,7 @@
 
 namespace lbde::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: run-loop disk-speed record
+inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: run-loop disk-speed record; 3: two-step steady check
 
 // FNV-1a 64 of `data` (Fowler, Noll, Vo): h = (h xor byte) * 1099511628211, basis 14695981039346656037.
 std::uint64_t fnv1a64(const std::string& data);

@@ -114,11 +114,13 @@ const std::vector<KeySpec>& key_registry() {
       {"run.time", "float", "s", "one of steps, time, steady_tol",
        "Physical time to simulate (rounded to whole steps; summary.json gives the exact time)."},
       {"run.steady_tol", "float", "-", "one of steps, time, steady_tol",
-       "Stop when max|m(t) - m(t - check_every)| / max|m(t)| < steady_tol, m(t) = (u(t) + u(t - 1)) / 2 the "
-       "two-step mean of the velocity field: the mean cancels the lattice's undamped period-2 ('staggered') "
-       "mode, which an impulsive start or a Zou-He side excites and which would otherwise keep the residual "
-       "far above steady_tol. summary.json gives the residual and the period-2 amplitude left at the stop, "
-       "period2_amplitude = max|u(t) - u(t - 1)| / 2 / max|m(t)|."},
+       "Stop when max|m(t) - m(t - check_every)| / max|m(t)| < steady_tol, where m(t) = (u(t) + 2 u(t-1) + "
+       "u(t-2)) / 4 is the mean of the two-step means of the velocity field at t and t-1. A steady field "
+       "passes unchanged; the lattice's undamped, nearly period-2 ('staggered') mode, which an impulsive "
+       "start or a Zou-He side excites and which would otherwise hold u(t) - u(t - check_every) far above "
+       "steady_tol, is cancelled (to (e/2)^2 of its amplitude for a frequency pi + e). summary.json "
+       "(steady_check) gives the amplitude of that mode at the stop, period2_amplitude = "
+       "max|u(t) - u(t-1)| / 2 / max|m(t)|; the output fields keep it (output.mean_last averages it out)."},
       {"run.check_every", "integer", "-", "100", "Steps between two steady-state checks."},
       {"run.max_steps", "integer", "-", "10000000",
        "Step limit of a steady run; reaching it ends the run with converged = false."},

@@ -49,7 +49,20 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
     consider(std::abs(sc.sides[2].pressure - sc.sides[3].pressure) / sc.domain.ly * sc.domain.lx * sc.domain.lx /
                  (8 * sc.fluid.rho0 * nu), "pressure drop bottom-top (Poiseuille estimate)");
   p.mach = p.u_ref / p.C;
-  p.reynolds = p.u_ref * sc.domain.ly / nu;
+  // Re = u_ref L / nu with the scene's characteristic length: a disk's diameter when the scene has
+  // disks (the largest), else the domain height ly (the channel height of a flow along x).
+  p.reynolds_length = sc.domain.ly;
+  p.reynolds_length_from = "domain.ly";
+  if (sc.dem.present) {
+    const scene::ParticleSpec* big = nullptr;
+    for (const auto& d : sc.dem.particles)
+      if (!big || d.radius > big->radius) big = &d;
+    if (big) {
+      p.reynolds_length = 2.0 * big->radius;
+      p.reynolds_length_from = "diameter of the largest disk (" + big->origin + ")";
+    }
+  }
+  p.reynolds = p.u_ref * p.reynolds_length / nu;
   return p;
 }
 

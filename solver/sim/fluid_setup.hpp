@@ -17,7 +17,9 @@ struct LatticeParams {
   double u_ref = 0;        // m/s, the largest velocity the scene imposes or implies (estimate)
   std::string u_ref_from;  // which input gave u_ref
   double mach = 0;         // u_ref / C  (paper: M = v_max / C)
-  double reynolds = 0;     // u_ref * ly / nu
+  double reynolds = 0;     // u_ref * reynolds_length / nu
+  double reynolds_length = 0;        // m: the largest disk's diameter if the scene has disks, else ly
+  std::string reynolds_length_from;  // which input gave it
   double tau_minus = 0;    // TRT only
 };
 

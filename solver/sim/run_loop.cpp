@@ -95,15 +95,38 @@ void check_disks(const Model& model, RunResult& res) {
   }
 }
 
-// max|u - u_prev| / max|u| over the nodes (velocity fields in lattice units).
-double steady_residual(const lb::MacroFields& now, const lb::MacroFields& before) {
-  double dmax = 0, umax = 0;
+// Steady-state check (run.steady_tol) on the mean of the two-step means at t and t - 1,
+// m(t) = (u(t) + 2 u(t-1) + u(t-2)) / 4 (the binomial 1-2-1 filter: a steady field passes unchanged, a
+// mode of frequency w is multiplied by cos^2(w/2), so that the lattice's undamped, nearly period-2
+// "staggered" mode at w = pi + e is reduced to (e/2)^2 of its amplitude). m is written into `now`;
+// returns max|m - m_before| / max|m| and sets `period2` to max|u(t) - u(t-1)| / 2 / max|m|, the
+// amplitude of the period-2 mode that the filter removed.
+double steady_residual(lb::MacroFields& now, const lb::MacroFields& prev1, const lb::MacroFields& prev2,
+                       const lb::MacroFields& before, double& period2) {
+  double dmax = 0, umax = 0, amax = 0;
   for (std::size_t c = 0; c < now.ux.size(); ++c) {
-    dmax = std::max(dmax, std::hypot(now.ux[c] - before.ux[c], now.uy[c] - before.uy[c]));
-    umax = std::max(umax, std::hypot(now.ux[c], now.uy[c]));
+    const double mx = 0.25 * (now.ux[c] + 2.0 * prev1.ux[c] + prev2.ux[c]);
+    const double my = 0.25 * (now.uy[c] + 2.0 * prev1.uy[c] + prev2.uy[c]);
+    amax = std::max(amax, 0.5 * std::hypot(now.ux[c] - prev1.ux[c], now.uy[c] - prev1.uy[c]));
+    now.ux[c] = mx, now.uy[c] = my;
+    now.rho[c] = 0.25 * (now.rho[c] + 2.0 * prev1.rho[c] + prev2.rho[c]);
+    dmax = std::max(dmax, std::hypot(mx - before.ux[c], my - before.uy[c]));
+    umax = std::max(umax, std::hypot(mx, my));
   }
-  if (umax == 0.0) return dmax == 0.0 ? 0.0 : INFINITY;
+  if (umax == 0.0) {
+    period2 = amax == 0.0 ? 0.0 : INFINITY;
+    return dmax == 0.0 ? 0.0 : INFINITY;
+  }
+  period2 = amax / umax;
   return dmax / umax;
+}
+
+// Steady runs: after step s, keep u(s) as u(t-1) (and the previous one as u(t-2)) of the next check
+// at t = s + 1 or s + 2.
+void keep_previous(const Model& model, long long s, long long check, LoopState& st) {
+  if ((s + 1) % check != 0 && (s + 2) % check != 0) return;
+  std::swap(st.prev2, st.prev1);
+  model.fluid()->fields(st.prev1);
 }
 
 // When the next checkpoint is due: every `every` steps, or `seconds` of wall time after the last one.
@@ -157,6 +180,11 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
   lb::MacroFields now;
   if (!st.started) {
     if (check) model.fluid()->fields(st.before);
+    if (check) {  // a first check at step 1 or 2 takes u(0) for the steps before 0
+      model.fluid()->fields(st.prev1);
+      st.prev2 = st.prev1;
+      keep_previous(model, 0, check, st);
+    }
     for (auto& r : reporters) r->observe(model, target == 0);
     st.started = true;
   }
@@ -182,7 +210,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     check_disks(model, res);  // every step: O(disks), negligible against the LB step
     if (check && s % check == 0) {
       model.fluid()->fields(now);
-      res.residual = steady_residual(now, st.before);
+      res.residual = steady_residual(now, st.prev1, st.prev2, st.before, res.period2);
       std::swap(now, st.before);
       if (!std::isfinite(res.residual)) check_state(model);
       if (res.residual < run.steady_tol) {
@@ -190,6 +218,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
         last = true;
       }
     }
+    if (check && !last) keep_previous(model, s, check, st);
     const bool stopping = !last && stop_requested(opt);
     for (auto& r : reporters) r->observe(model, last);
     if (!last && (ckpt.due(s) || (stopping && opt.checkpoint))) checkpoint();
@@ -246,8 +275,9 @@ void LoopState::save_state(io::BinWriter& w) const {
   w.put(std::uint8_t(started)), w.put(std::uint8_t(main_done));
   w.put(res.steps), w.put(res.time), w.put(res.wall_time_s), w.put(res.step_time_s), w.put(res.mlups);
   w.put(res.steps_per_s), w.put(std::uint8_t(res.converged)), w.put(res.residual);
-  w.put(res.disk_speed_max), w.put(res.disk_fast_step), w.put(res.disk_fast_disk);
+  w.put(res.disk_speed_max), w.put(res.disk_fast_step), w.put(res.disk_fast_disk), w.put(res.period2);
   w.vec(before.rho), w.vec(before.ux), w.vec(before.uy);
+  w.vec(prev1.rho), w.vec(prev1.ux), w.vec(prev1.uy), w.vec(prev2.rho), w.vec(prev2.ux), w.vec(prev2.uy);
   mean.save_state(w);
 }
 
@@ -267,7 +297,10 @@ void LoopState::load_state(io::BinReader& r) {
   res.disk_speed_max = r.get<double>(what);
   res.disk_fast_step = r.get<long long>(what);
   res.disk_fast_disk = r.get<long long>(what);
+  res.period2 = r.get<double>(what);
   before.rho = r.vec<double>(what), before.ux = r.vec<double>(what), before.uy = r.vec<double>(what);
+  prev1.rho = r.vec<double>(what), prev1.ux = r.vec<double>(what), prev1.uy = r.vec<double>(what);
+  prev2.rho = r.vec<double>(what), prev2.ux = r.vec<double>(what), prev2.uy = r.vec<double>(what);
   mean.load_state(r);
 }
 

@@ -23,7 +23,8 @@ struct RunResult {
   double mlups = 0;          // million lattice-node updates per second of step time (0 without a lattice)
   double steps_per_s = 0;    // model steps per second of step time
   bool converged = false;    // steady runs
-  double residual = -1;      // last steady residual (-1 if never checked)
+  double residual = -1;      // last steady residual, on filtered fields (-1 if never checked)
+  double period2 = -1;       // period-2 amplitude / max|u| at the last steady check (-1 if never checked)
   bool interrupted = false;  // ended early on request (SIGINT / SIGTERM)
   // Coupled runs: the fastest disk surface speed |v| + |omega| r seen, in units of C = h/dt, and the
   // first step and disk at which it reached units::kMaxDiskSpeed (-1: never).
@@ -49,7 +50,8 @@ class Diverged : public std::runtime_error {
 struct LoopState {
   bool started = false;    // the reporters have seen the initial state
   RunResult res;           // the run's figures so far (wall and step times add up over resumes)
-  lb::MacroFields before;  // steady runs: the fields of the last steady-state check
+  lb::MacroFields before;  // steady runs: the filtered fields m of the last steady-state check
+  lb::MacroFields prev1, prev2;  // steady runs: the fields one and two steps before the next check
   bool main_done = false;  // the stopping rule held; the output.mean_last phase follows
   FieldMean mean;          // output.mean_last: the running sum of the snapshots
   void save_state(io::BinWriter& w) const;

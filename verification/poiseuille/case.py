@@ -164,7 +164,8 @@ def body(args):
         "profile (the apparent walls) lie at y = 0 and y = H to round-off for (b) and (c), but "
         "outside the channel by an O(h^2) distance for BGK lambda = 1.1. No pair-wise order is given "
         "for (b) and (c): their errors are round-off, not discretisation error.",
-        "Steady state: the solver stops when max|u(t) - u(t - check_every)| / max|u| < steady_tol; "
+        "Steady state: the solver stops when max|m(t) - m(t - check_every)| / max|m| < steady_tol, "
+        "m(t) = (u(t) + 2 u(t-1) + u(t-2))/4; "
         "check_every is longer than two decay times H^2/(pi^2 nu) of the slowest mode, so the "
         "transient left at the stop is about steady_tol (1e-12), far below the 1e-10 limit; a "
         "tighter steady_tol is not reachable (round-off floor about 4e-13 at N = 64).",

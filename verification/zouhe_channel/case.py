@@ -238,10 +238,11 @@ def body(args):
         "columns, where the pressures are imposed.",
         "The pressure-driven runs start from the linear pressure drop between the Zou-He columns "
         "(fluid.pressure and fluid.pressure_gradient). Starting from p = 0 instead excites the "
-        "undamped period-2 staggered lattice mode: the steady-state check with an even check_every "
-        "does not see it, but the column fluxes alternate by +-5.5 % at N = 8 (the same number in "
-        "an independent numpy D2Q9 implementation), so it is a property of the scheme and not of "
-        "this solver. check_every is odd (1001) so a period-2 oscillation can never pass as steady.",
+        "undamped period-2 staggered lattice mode: the steady-state check compares fields filtered "
+        "by (u(t) + 2 u(t-1) + u(t-2))/4, which cancels it (run.steady_tol in SCENE_KEYS.md), but "
+        "the column fluxes alternate by +-5.5 % at N = 8 (the same number in an independent numpy "
+        "D2Q9 implementation), so it is a property of the scheme and not of this solver; the "
+        "column-flux threshold is what rejects it.",
         "The compressible LB solution has rho u constant along the channel, so u and the "
         "pressure slope vary with the density by O(dP/(rho0 c_s^2)); that ratio (column "
         "`drho_over_rho0`) falls as 1/N^2 under diffusive scaling, so it does not spoil the order.",

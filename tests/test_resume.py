@@ -316,3 +316,16 @@ def test_dem_only_resume(lbde, tmp_path):
     ref = resume_from_last_checkpoint(lbde, tmp_path, DEM)
     s = json.loads((ref / "summary.json").read_text())
     assert s["kind"] == "dem" and s["checkpoint_step"] == 2800
+
+
+@pytest.mark.parametrize("max_steps,phase", [(910, 29), (940, 28)])
+def test_steady_check_resumes_between_its_two_previous_fields(lbde, tmp_path, max_steps, phase):
+    # The steady check at step 30 k reads the fields of steps 30 k - 1 and 30 k - 2 (run.steady_tol's
+    # filter): the last checkpoint (every 29 steps) falls on one of those, and the residual of the
+    # check after the resume must be the uninterrupted run's.
+    text = (FLUID.replace("max_steps = 1500", f"max_steps = {max_steps}").replace("mean_last = 100", "mean_last = 0")
+            .replace("checkpoint_every = 40", "checkpoint_every = 29"))
+    ref = resume_from_last_checkpoint(lbde, tmp_path, text)
+    s = json.loads((ref / "summary.json").read_text())
+    assert s["checkpoint_step"] % 30 == phase and s["steps"] == max_steps
+    assert s["residual"] is not None and s["steady_check"]["period2_amplitude"] is not None

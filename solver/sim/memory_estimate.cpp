@@ -52,13 +52,48 @@ double file_number(const std::string& path) {
   }
 }
 
-// The process's cgroup v2 folder (from /proc/self/cgroup "0::/path").
-std::string cgroup_dir() {
+// A "key value" line of a cgroup memory.stat file (-1 if absent).
+double stat_value(const std::string& file, const std::string& key) {
+  std::ifstream in(file);
+  std::string k;
+  double v = 0;
+  while (in >> k >> v)
+    if (k == key) return v;
+  return -1;
+}
+
+// The cgroup's memory limit minus its usage, the inactive page cache (reclaimable) not counted as
+// used; -1 without a limit. cgroup v2 ("0::/path": memory.max, memory.current) or v1 ("N:memory:/path":
+// memory.limit_in_bytes, memory.usage_in_bytes).
+double cgroup_headroom(std::string& from) {
   std::ifstream in("/proc/self/cgroup");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("0::", 0) == 0) return "/sys/fs/cgroup" + line.substr(3);
-  return "";
+  std::string line, v1, v2;
+  while (std::getline(in, line)) {
+    if (line.rfind("0::", 0) == 0) v2 = "/sys/fs/cgroup" + line.substr(3);
+    const auto m = line.find(":memory:");
+    if (m != std::string::npos) v1 = "/sys/fs/cgroup/memory" + line.substr(m + 8);
+  }
+  auto headroom = [](double max, double cur, double inactive) {
+    if (max < 0 || cur < 0 || max >= 1e18) return -1.0;  // "max" or the v1 "no limit" value
+    return std::max(0.0, max - cur + std::max(0.0, inactive));
+  };
+  if (!v2.empty()) {
+    const double h = headroom(file_number(v2 + "/memory.max"), file_number(v2 + "/memory.current"),
+                              stat_value(v2 + "/memory.stat", "inactive_file"));
+    if (h >= 0) {
+      from = "cgroup memory.max - memory.current";
+      return h;
+    }
+  }
+  if (!v1.empty()) {
+    const double h = headroom(file_number(v1 + "/memory.limit_in_bytes"), file_number(v1 + "/memory.usage_in_bytes"),
+                              stat_value(v1 + "/memory.stat", "total_inactive_file"));
+    if (h >= 0) {
+      from = "cgroup memory.limit_in_bytes - memory.usage_in_bytes";
+      return h;
+    }
+  }
+  return -1;
 }
 
 }  // namespace
@@ -110,11 +145,9 @@ AvailableMemory available_memory() {
     if (bytes >= 0 && bytes < a.bytes) a.bytes = bytes, a.from = from;
   };
   consider(proc_kb("/proc/meminfo", "MemAvailable"), "MemAvailable of /proc/meminfo");
-  const std::string cg = cgroup_dir();
-  if (!cg.empty()) {
-    const double max = file_number(cg + "/memory.max"), cur = file_number(cg + "/memory.current");
-    if (max >= 0 && cur >= 0) consider(std::max(0.0, max - cur), "cgroup memory.max - memory.current");
-  }
+  std::string cg_from;
+  const double cg = cgroup_headroom(cg_from);
+  consider(cg, cg_from);
   rlimit lim{};
   if (getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY) {
     const double used = std::max(0.0, proc_kb("/proc/self/status", "VmSize"));

@@ -30,8 +30,10 @@ struct AvailableMemory {
 };
 
 // What this process may still allocate: the smallest of MemAvailable (/proc/meminfo), the cgroup's
-// memory.max minus memory.current (cgroup v2), and the soft RLIMIT_AS / RLIMIT_DATA minus the
-// address space / data segment already in use (/proc/self/status), so that `ulimit -v` lowers it.
+// limit minus its usage (v2 memory.max - memory.current, v1 memory.limit_in_bytes -
+// memory.usage_in_bytes; the inactive page cache counted as free, the kernel reclaims it), and the
+// soft RLIMIT_AS / RLIMIT_DATA minus the address space / data segment already in use
+// (/proc/self/status), so that `ulimit -v` lowers it.
 AvailableMemory available_memory();
 
 // Throws scene::SceneError naming domain.h / domain.nx / domain.ny (the resolution the scene gave),

@@ -128,14 +128,15 @@ const std::vector<KeySpec>& key_registry() {
       {"run.threads", "integer", "-", "0", "OpenMP threads (0: the OpenMP default)."},
       // [output]
       {"output.vtk", "bool", "-", "true",
-       "Write VTK snapshots: fields_<step>.vti (step as 9 digits, e.g. fields_000000050.vti) listed in fields.pvd."},
+       "Write VTK snapshots: fields_<step>.vti (the step as 9 digits, e.g. fields_000000050.vti) at step 0, "
+       "every output.vtk_every steps and the final step, listed in fields.pvd."},
       {"output.vtk_every", "integer", "-", "0", "Steps between VTK snapshots (0: final state only)."},
       {"output.fields_csv", "bool", "-", "true",
        "Write the final fields as fields_final.csv (x,y,ux,uy,rho,p,solid)."},
       {"output.fields_csv_every", "integer", "-", "0",
-       "Steps between field snapshots as CSV (0: off): fields_<step>.csv, the step as 9 digits (e.g. "
-       "fields_000000050.csv), with the columns of fields_final.csv. The final state is fields_final.csv "
-       "only (output.fields_csv), never a numbered file."},
+       "Steps between field snapshots as CSV (0: off): fields_<step>.csv at step 0 and every so many steps, "
+       "the step as 9 digits (e.g. fields_000000050.csv), with the columns of fields_final.csv. The final "
+       "state is fields_final.csv only (output.fields_csv), never a numbered CSV."},
       {"output.mean_last", "integer", "-", "0",
        "If > 0, the run goes on this many steps after its stopping point and writes fields_mean.csv, "
        "the fields averaged over them (an even count cancels the undamped period-2 'staggered' lattice "

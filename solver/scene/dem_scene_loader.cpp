@@ -108,7 +108,7 @@ void check_disk_masses(TomlReader& r, const DemSpec& d) {
     r.fail(key, "disk of radius " + fmt(p.radius) + " m" + disk_where(p) + " with density " + fmt(p.density) +
                     " kg/m^3 has mass " + fmt(mp.mass) + " kg (" + d.mass_convention +
                     " convention) and contact frequency^2 kn (1/m + r^2/I) = " + fmt(w2) +
-                    " 1/s^2: outside the floating-point range; give a physical density");
+                    " 1/s^2: outside the floating-point range; give a physical density (or dem.kn_over_d)");
   }
 }
 

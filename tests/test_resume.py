@@ -132,7 +132,8 @@ APPENDED = ("timeseries.csv", "particles_series.csv", "contacts.csv", "hydro_for
             "removed.csv")
 # summary.json keys that legitimately differ: wall-clock figures and the checkpoint bookkeeping.
 WALL_KEYS = {"wall_time_s", "step_time_s", "step_parts_s", "steps_per_s", "mlups", "dem_disk_steps_per_s",
-             "resumed_from_step", "checkpoint_step"}
+             "resumed_from_step", "checkpoint_step", "step_parts_ms_per_step",
+             "threads_governor"}  # wall-clock figures, and the threads the machine left the run
 
 
 def env_threads(threads):
@@ -316,3 +317,16 @@ def test_dem_only_resume(lbde, tmp_path):
     ref = resume_from_last_checkpoint(lbde, tmp_path, DEM)
     s = json.loads((ref / "summary.json").read_text())
     assert s["kind"] == "dem" and s["checkpoint_step"] == 2800
+
+
+@pytest.mark.parametrize("max_steps,phase", [(910, 29), (940, 28)])
+def test_steady_check_resumes_between_its_two_previous_fields(lbde, tmp_path, max_steps, phase):
+    # The steady check at step 30 k reads the fields of steps 30 k - 1 and 30 k - 2 (run.steady_tol's
+    # filter): the last checkpoint (every 29 steps) falls on one of those, and the residual of the
+    # check after the resume must be the uninterrupted run's.
+    text = (FLUID.replace("max_steps = 1500", f"max_steps = {max_steps}").replace("mean_last = 100", "mean_last = 0")
+            .replace("checkpoint_every = 40", "checkpoint_every = 29"))
+    ref = resume_from_last_checkpoint(lbde, tmp_path, text)
+    s = json.loads((ref / "summary.json").read_text())
+    assert s["checkpoint_step"] % 30 == phase and s["steps"] == max_steps
+    assert s["residual"] is not None and s["steady_check"]["period2_amplitude"] is not None

@@ -12,6 +12,7 @@
 #include "io/particle_snapshot.hpp"
 #include "scene/scene_error.hpp"
 #include "sim/checkpoint.hpp"
+#include "sim/memory_estimate.hpp"
 #include "sim/snapshot.hpp"
 #include "sim/threads.hpp"
 
@@ -60,10 +61,17 @@ int cmd_run(const CliArgs& args) {
   sim::ThreadSetting threads;
   try {
     sc = scene::load_scene(args.scene, args.overrides, args.unsets);
+    const auto need = sim::estimate_memory(sc);
+    sim::check_memory(sc, need, sim::available_memory());  // before anything large is allocated
     // decided once, before anything is built: every parallel region of the run obeys it
     threads = sim::decide_threads(args.threads, sc.run.threads);
     sim::apply_threads(threads);
-    model = std::make_unique<sim::Model>(sc, threads.threads);
+    try {
+      model = std::make_unique<sim::Model>(sc, threads.threads);
+    } catch (const std::bad_alloc&) {  // the estimate fitted, the allocation did not
+      throw scene::SceneError(sc.file, sc.has_fluid ? sc.domain.resolution_key : "dem.particles_csv",
+                              "out of memory building the scene (estimated " + sim::format_bytes(need.total) + ")");
+    }
   } catch (const scene::SceneError& e) {
     std::fprintf(stderr, "lbde: error: %s\n", e.what());
     if (!args.resume) mark_stale_summary(args.out, e.what());

@@ -59,6 +59,7 @@ class Model {
 
  private:
   void build_engine(int threads);
+  void check_initial_steps() const;
   std::uint8_t parts() const;  // bit 0 fluid, 1 engine, 2 coupler
   void apply_sinks();
   scene::Scene scene_;

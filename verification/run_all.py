@@ -11,7 +11,8 @@ With --jobs N (default: one per core) N cases run at a time, each solver single-
 `RUN_ALONE = True` (the benchmark: it measures speed) runs afterwards with nothing beside it.
 The longest cases start first, so that no core idles at the end while one long case runs on:
 the durations of the last run in this mode (DURATIONS in the reports folder), and for cases not
-timed yet the line `RUNS_LONG = True` in their case.py.
+timed yet the line `RUNS_LONG = True` in their case.py. Such a case also gets LBDE_CASE_JOBS =
+--jobs: it runs that many of its independent solver runs at a time.
 """
 import argparse
 import concurrent.futures
@@ -39,7 +40,11 @@ def expected_seconds(case: Path, mode: str, known: dict) -> float:
     name = case.parent.relative_to(HERE).as_posix()
     if name in known.get(mode, {}):
         return known[mode][name]
-    return 1e9 if "\nRUNS_LONG = True" in case.read_text() else 0.0
+    return 1e9 if runs_long(case) else 0.0
+
+
+def runs_long(case: Path) -> bool:
+    return "\nRUNS_LONG = True" in case.read_text()
 
 
 def runs_alone(case: Path) -> bool:
@@ -70,7 +75,10 @@ def main(argv=None) -> int:
             cmd += ["--work", str(Path(args.work) / name)]
         t0 = time.time()
         alone = runs_alone(case)
-        r = subprocess.run(cmd, env=dict(os.environ, MPLBACKEND="Agg") if alone else env,
+        case_env = dict(os.environ, MPLBACKEND="Agg") if alone else dict(env)
+        if runs_long(case):  # it starts first and spreads its independent runs over the cores
+            case_env.setdefault("LBDE_CASE_JOBS", str(jobs))
+        r = subprocess.run(cmd, env=case_env,
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         sys.stdout.write(r.stdout)  # whole, so that parallel cases do not interleave
         took = time.time() - t0

@@ -45,7 +45,9 @@ Thresholds
     Each resolution's deviation from the Bouzidi extrapolant, the octave maxima (envelope) and the
     extrapolant's ratio to 4 pi mu Omega R^2 are reported.
 """
+import concurrent.futures
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -89,22 +91,27 @@ REFERENCE = {
 }
 
 
+def run_one(args, scheme: str, n):
+    every = int(20 * n * n)  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
+    nx = int(round(8 * n))
+    assert nx == 8 * n and nx % 2 == 0, n  # the disk centre on a cell centre of the lattice
+    run = runner.run_scene(args.lbde, SCENE, args.work / scheme / f"N{n}",
+                           {"domain.nx": nx, "coupling.bounce_back": scheme, "run.check_every": every,
+                            "output.monitor_every": every}, threads=args.threads or 1, load_fields=False,
+                           timeout_s=None)
+    a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
+    return run, abs(float(a[-1, 5])), float(np.hypot(a[-1, 3], a[-1, 4]))
+
+
 def run_sequence(args, scheme: str, ns: list):
-    """Steady torque |T| and net force |F| for each R/h; the runs."""
-    runs, torque, force = [], [], []
-    for n in ns:
-        every = int(20 * n * n)  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
-        nx = int(round(8 * n))
-        assert nx == 8 * n and nx % 2 == 0, n  # the disk centre on a cell centre of the lattice
-        run = runner.run_scene(args.lbde, SCENE, args.work / scheme / f"N{n}",
-                               {"domain.nx": nx, "coupling.bounce_back": scheme, "run.check_every": every,
-                                "output.monitor_every": every}, threads=args.threads or 1, load_fields=False,
-                               timeout_s=None)
-        a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
-        runs.append(run)
-        torque.append(abs(float(a[-1, 5])))
-        force.append(float(np.hypot(a[-1, 3], a[-1, 4])))
-    return runs, np.asarray(torque), np.asarray(force)
+    """Steady torque |T| and net force |F| for each R/h; the runs. The runs are independent:
+    LBDE_CASE_JOBS of them at a time (verification/run_all.py sets it for this long case), the
+    largest first."""
+    jobs = max(1, int(os.environ.get("LBDE_CASE_JOBS", "1")))
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = {n: pool.submit(run_one, args, scheme, n) for n in sorted(ns, reverse=True)}
+        done = [futures[n].result() for n in ns]
+    return [d[0] for d in done], np.asarray([d[1] for d in done]), np.asarray([d[2] for d in done])
 
 
 def body(args):

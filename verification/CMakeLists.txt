@@ -1,5 +1,8 @@
-# Verification suite: every fluid case runs as a ctest in gate mode (label "verification");
-# the harness unit tests run as "harness.pytest" (label "unit").
+# Verification suite: every fluid case runs as a ctest in gate mode (label "verification"), and
+# compares its figures with its committed gate-mode baseline (<case>/baseline.json): a figure worse
+# than its baseline beyond its tolerance fails the case. The harness unit tests run as
+# "harness.pytest" (label "unit", JUnit XML in build/<preset>/junit/harness-pytest.xml);
+# "verification.baseline_gate_can_fail" shows on a real case that a stricter baseline fails it.
 # Full sweeps and the report index: verification/run_all.py --mode full (ci/report).
 set(LBDE_VERIFICATION_CASES poiseuille couette zouhe_channel)
 
@@ -14,8 +17,20 @@ endforeach()
 
 add_test(NAME harness.pytest
          COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                 --junitxml=${CMAKE_BINARY_DIR}/junit/harness-pytest.xml
                  ${CMAKE_CURRENT_SOURCE_DIR}/harness/tests)
 set_tests_properties(harness.pytest PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
+
+# The baseline gate can fail: poiseuille in gate mode against a copy of its committed baseline made
+# stricter than the solver must exit 1 with one WORSE line per tightened figure
+# (harness/gate_selftest.py checks the exit status and the lines).
+add_test(NAME verification.baseline_gate_can_fail
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/harness/gate_selftest.py
+                 --case poiseuille --lbde $<TARGET_FILE:lbde>
+                 --reports ${CMAKE_CURRENT_BINARY_DIR}/work/gate_selftest/reports
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/work/gate_selftest)
+set_tests_properties(verification.baseline_gate_can_fail PROPERTIES
+                     LABELS verification ENVIRONMENT MPLBACKEND=Agg TIMEOUT 600)
 
 # The DEM verification cases live in their own folder, added when present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)

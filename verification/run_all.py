@@ -2,13 +2,16 @@
 """Run every verification case (verification/*/case.py) in one mode, then write the report index.
 
     /usr/bin/python3 verification/run_all.py --lbde PATH --reports DIR [--mode full|gate] [--work DIR]
-                                             [--jobs N]
+                                             [--jobs N] [--update-baselines]
 
 Cases are discovered, not listed: any folder of verification/ (one level, or two for groups such
 as verification/dem/<case>/) holding a case.py is a case. Exit status is non-zero if any fails.
 With --jobs N (default: one per core) N cases run at a time, each solver single-threaded
 (LBDE_THREADS=1) unless LBDE_THREADS is set; a case whose case.py holds the line
 `RUN_ALONE = True` (the benchmark: it measures speed) runs afterwards with nothing beside it.
+Every case compares its figures with its committed baseline for the mode (harness/baseline.py);
+--update-baselines makes each passing case write its figures as that baseline instead, printing
+what changed (review the diff of verification/*/baseline.json, then commit it).
 """
 import argparse
 import concurrent.futures
@@ -40,6 +43,8 @@ def main(argv=None) -> int:
     ap.add_argument("--mode", choices=("gate", "full"), default="full")
     ap.add_argument("--work", help="folder for solver outputs (default: temporary per case)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="cases at a time (default: cores)")
+    ap.add_argument("--update-baselines", action="store_true",
+                    help="each passing case writes its figures as its committed baseline for the mode")
     args = ap.parse_args(argv)
     if not args.lbde:
         ap.error("--lbde PATH or LBDE is required")
@@ -54,6 +59,8 @@ def main(argv=None) -> int:
                "--mode", args.mode]
         if args.work:
             cmd += ["--work", str(Path(args.work) / name)]
+        if args.update_baselines:
+            cmd.append("--update-baseline")
         t0 = time.time()
         alone = runs_alone(case)
         r = subprocess.run(cmd, env=dict(os.environ, MPLBACKEND="Agg") if alone else env,

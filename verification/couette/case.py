@@ -40,6 +40,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "couette"
@@ -53,6 +54,9 @@ STARTUP_TIMES = (0.025, 0.05, 0.2)  # dimensionless t nu / H^2
 # --- thresholds, next to the reference they check ----------------------------------------
 STEADY_LIMIT = 1e-10  # linear profile: halfway bounce-back exact, only round-off remains
 ORDER_MIN = 1.9       # second order in space under diffusive scaling (dt ~ h^2)
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Streamwise velocity u_x at every node against (a) the steady linear Couette "
@@ -179,4 +183,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

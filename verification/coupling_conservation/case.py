@@ -52,6 +52,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import cli, figures, report  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "coupling_conservation"
@@ -63,6 +64,9 @@ BUDGET_P_LIMIT = 1e-10  # (b) unexplained momentum / initial fluid momentum (sam
 BUDGET_M_LIMIT = 1e-10  # (b) unexplained mass / fluid mass (round-off of 1e4 sweeps of 1.6e5 nodes)
 FREE_STEPS = 10000
 SCHEMES = [("simple", "simple bounce-back (Ladd)"), ("bouzidi", "Bouzidi interpolated bounce-back")]
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Exact conservation identities of the coupling, measured through the solver's own "
@@ -276,4 +280,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -57,6 +57,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE.parent / "dem_impact"))
 import demkit  # noqa: E402
 from harness import cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "dem_bond"
@@ -71,6 +72,9 @@ CROSSING_PHASE = 0.37              # T, S: the load reaches the strength 0.37 of
 LOAD_INCREMENT = 1e-4       # load step per DE step, relative to the strength: the failure force resolution
 FRICTIONAL_ROUNDOFF = 1e-9  # |Fs|/(Fn tan Phi) - 1 after a shear failure (a leftover Cs would be O(1))
 REBOUND_LIMIT = 1e-2        # elastic rebound at dt = t_c/200 (dem_impact: error < 1e-6 there); a bond gives <= 0
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Cohesive-frictional contact law of the paper: a bonded pair fails in tension when "
@@ -450,4 +454,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

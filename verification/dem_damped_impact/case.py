@@ -57,6 +57,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE.parent / "dem_impact"))
 import demkit  # noqa: E402
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "dem_damped_impact"
@@ -75,6 +76,9 @@ SAWTOOTH_E = (0.2, 0.5, 0.9)    # restitutions of the end-shift figure
 LIMIT_N100 = 1e-2    # relative error at dt = t_c / 100 (acceptance criterion)
 LIMIT_N1000 = 1e-3   # relative error at dt = t_c / 1000 (acceptance criterion)
 ORDER_MIN = 1.9      # second-order scheme (velocity Verlet, Hairer, Lubich & Wanner 2006)
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Head-on impact with the linear spring-dashpot F = kn delta + c d(delta)/dt, "
@@ -300,4 +304,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -46,6 +46,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE.parent / "dem_impact"))
 import demkit  # noqa: E402
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "dem_gas"
@@ -67,6 +68,9 @@ ORDER_MIN = 2.0         # drift after a fixed number of steps: a second-order sc
                         # time, i.e. O(dt^3) (systematic) or O(dt^2.5) (collision errors adding as a random
                         # walk) after n steps; 2.0 is the bound any second-order scheme must beat here
 MOMENTUM_LIMIT = 1e-12  # relative, round-off only
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Total energy (kinetic + elastic) of 1000 elastic, frictionless disks in a walled box: "
@@ -219,4 +223,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

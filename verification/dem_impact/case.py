@@ -51,6 +51,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 import demkit  # noqa: E402
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "dem_impact"
@@ -68,6 +69,9 @@ CONVENTIONS = {"gate": ("disk",), "full": ("disk", "sphere")}
 LIMIT_N100 = 1e-2    # relative error at dt = t_c / 100 (acceptance criterion)
 LIMIT_N1000 = 1e-3   # relative error at dt = t_c / 1000 (acceptance criterion)
 ORDER_MIN = 1.9      # velocity Verlet: second order (Hairer, Lubich & Wanner 2006)
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Head-on elastic impact with the linear normal spring Fn = kn delta (paper "
@@ -257,4 +261,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

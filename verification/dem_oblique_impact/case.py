@@ -53,6 +53,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE.parent / "dem_impact"))
 import demkit  # noqa: E402
 from harness import cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "dem_oblique_impact"
@@ -72,6 +73,9 @@ CONVENTIONS = {"gate": ("disk",), "full": ("disk", "sphere")}
 
 # --- thresholds, next to the reference they check ----------------------------------------
 LIMIT_SLIDING = 1e-2   # gross sliding: rigid-body impulse result within 1 % (acceptance criterion)
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Oblique impact of a free disk on a wall at constant speed V and incident angle theta: "
@@ -221,4 +225,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

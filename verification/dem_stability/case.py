@@ -42,6 +42,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE.parent / "dem_impact"))
 import demkit  # noqa: E402
 from harness import cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "dem_stability"
@@ -58,6 +59,9 @@ SEED = 7
 # --- thresholds, next to the reference they check ----------------------------------------
 KINETIC_BOUND = 1.0 + 1e-9   # stable Verlet on a spring started at zero elongation: the invariant
                              # m v^2/2 + k x^2 (1 - (w dt/2)^2)/2 bounds the kinetic energy by the initial one
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "A DE step above dem.safety x dt_crit is refused (exit 2 naming dem.dt); a forced step above "
@@ -296,4 +300,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -50,6 +50,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "disk_drag"
@@ -70,6 +71,9 @@ DP_REF = 0.11752016697   # Pa, p(0.15, 0.2) - p(0.25, 0.2)
 CD_LIMITS = {"simple": {20: 0.05, 40: 0.025}, "bouzidi": {20: 0.01, 40: 0.005}}
 
 SCHEMES = [("bouzidi", "Bouzidi interpolated bounce-back"), ("simple", "simple bounce-back (Ladd)")]
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Drag coefficient C_D = 2 F_x/(rho U_mean^2 D), lift coefficient C_L = 2 F_y/(rho "
@@ -277,4 +281,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

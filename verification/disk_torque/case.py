@@ -54,6 +54,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "disk_torque"
@@ -74,6 +75,9 @@ def octave_resolutions(k: int, mode: str) -> list:
     ns = [OCTAVE_BASE * 2**k * m / len(steps) for m in steps]
     return [int(n) if float(n).is_integer() else n for n in ns]
 
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Steady hydrodynamic torque on a disk rotating at imposed Omega at the quarter-turn "
@@ -227,4 +231,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

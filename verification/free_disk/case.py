@@ -40,6 +40,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "free_disk"
@@ -53,6 +54,9 @@ EXACT_LIMIT = 1e-12
 ORDER_MIN = 1.5
 SUBSTEPS = [2, 4, 8, 16, 32]
 TRANSIENT = 200  # steps left out of the jump statistics (the impulsive start)
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Velocity of a free disk accelerated by the flow in a periodic box against the fluid's "
@@ -209,4 +213,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

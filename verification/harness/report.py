@@ -5,7 +5,10 @@ Schema of result.json (shared by verification, validation and performance cases)
      "variants": [{"name", "rows": [{"N", "error", "observed_order", "steps", "wall_time_s",
                                       "mlups", ...extra}]}],
      "thresholds": [{"name", "value", "limit", "pass"}], "verdict": "pass"|"fail",
-     "figures": [{"file", "caption"}], "mode": "gate"|"full", "generated": ISO time}
+     "figures": [{"file", "caption"}], "mode": "gate"|"full", "generated": ISO time,
+     "baseline": {"status": "compared"|"no baseline", "path", "mode", "gating", "regressions",
+                  "counts": {status: n}, "entries": [{"name", "baseline", "now", "tolerance",
+                  "sense", "status"}]}}   (added by cli.execute: harness/baseline.py)
 Files go to REPORTS/<kind>/<case>/ (e.g. reports/verification/poiseuille/).
 """
 from __future__ import annotations
@@ -84,10 +87,79 @@ def _tables(result: dict) -> list:
         head = [ROW_HEAD[k] for k in ROW_KEYS] + extra
         rows = [[fmt(r.get(k), k) for k in ROW_KEYS + tuple(extra)] for r in var["rows"]]
         out.append((f"Variant: {var['name']}", head, rows))
-    out.append(("Thresholds", ["name", "measured", "limit", "verdict"],
+    base = {e["name"]: e for e in result.get("baseline", {}).get("entries", [])}
+
+    def base_cells(name):
+        e = base.get(name)
+        if e is None:
+            return ["–", "–"]
+        return [_g(e["baseline"]), e["status"]]
+
+    out.append(("Thresholds", ["name", "measured", "limit", "verdict", "baseline", "vs baseline"],
                 [[t["name"], f"{float(t['value']):.6g}", t["limit"],
-                  "PASS" if t["pass"] else "FAIL"] for t in result["thresholds"]]))
+                  "PASS" if t["pass"] else "FAIL", *base_cells(f"threshold: {t['name']}")]
+                 for t in result["thresholds"]]))
+    b = result.get("baseline")
+    if b and b.get("entries"):
+        out.append((baseline_heading(b),
+                    ["figure", "baseline", "now", "change", "tolerance", "sense", "status"],
+                    [[e["name"], _g(e["baseline"]), _g(e["now"]), _change(e), _g(e["tolerance"]),
+                      e["sense"], _status_cell(e["status"], b.get("gating", True))]
+                     for e in b["entries"]]))
     return out
+
+
+def _g(v) -> str:
+    """Baseline and now with the same 6 significant digits, so that they read side by side."""
+    return "–" if v is None else f"{v:.6g}"
+
+
+def _change(e: dict) -> str:
+    b, n = e["baseline"], e["now"]
+    if b is None or n is None:
+        return "–"
+    if b == n:
+        return "0"
+    if b != 0:
+        return f"{(n - b) / abs(b) * 100:+.3g} %"
+    return f"{n - b:+.3e}"
+
+
+def _status_cell(status: str, gating: bool) -> str:
+    if not gating:
+        return f"trend: {status}"
+    return {"worse": "WORSE", "changed": "CHANGED", "missing": "MISSING",
+            "better": "better (tighten the baseline)"}.get(status, status)
+
+
+def baseline_heading(b: dict) -> str:
+    what = "Trend against the baseline (never gating)" if not b.get("gating", True) else \
+        "Regression baseline"
+    if b.get("status") != "compared":
+        return f"{what}: no baseline for mode {b.get('mode')} ({b.get('path')})"
+    c = b.get("counts", {})
+    parts = ", ".join(f"{c[s]} {s}" for s in ("worse", "changed", "missing", "better", "new", "same")
+                      if c.get(s))
+    return f"{what}: {parts}"
+
+
+def baseline_notes(result: dict) -> list:
+    """A paragraph on the baseline gate for the report (none when the case has no policy)."""
+    b = result.get("baseline")
+    if not b or b.get("status") == "no policy":
+        return []
+    if b.get("status") != "compared":
+        return [f"No baseline: this case has no committed baseline for mode `{b.get('mode')}` "
+                f"(`{b.get('path')}`); its figures are listed but not compared. Write one with "
+                "`case.py --update-baseline` (or `ci/report --update-baselines`) and commit it."]
+    gate = ("Every figure is compared with its committed baseline (`" + str(b.get("path")) +
+            "`): worse beyond its tolerance fails the case (also a value that changed, for "
+            "figures without a better side, and a figure no longer produced); better beyond it "
+            "passes and means the baseline can be tightened.") if b.get("gating", True) else (
+            "Every figure is compared with its committed baseline (`" + str(b.get("path")) +
+            "`) as a trend: timings are noisy on a shared machine, so this never fails the case.")
+    tol = " Tolerance = max(rel |baseline|, abs)."
+    return [gate + tol + (" " + b["why"] if b.get("why") else "")]
 
 
 def _md_cell(s: str) -> str:
@@ -99,8 +171,10 @@ def render_markdown(result: dict, notes: list) -> str:
     lines = [f"# {result['title']}", "",
              f"**Verdict: {result['verdict'].upper()}** — case `{result['case']}`, "
              f"kind {result['kind']}, mode `{result['mode']}`, generated {result['generated']}", "",
+             *([f"**{baseline_heading(result['baseline'])}**", ""] if result.get("baseline")
+               and result["baseline"].get("status") != "no policy" else []),
              "## What is compared", "", ref["description"], "", f"Reference: {ref['source']}", ""]
-    lines += [p + "\n" for p in notes]
+    lines += [p + "\n" for p in list(notes) + baseline_notes(result)]
     for heading, head, rows in _tables(result):
         lines += [f"## {heading}", "", "| " + " | ".join(_md_cell(h) for h in head) + " |",
                   "|" + "---|" * len(head)]
@@ -128,6 +202,10 @@ def _inline_html(text: str) -> str:
 def _cell_html(c: str) -> str:
     if c in ("PASS", "FAIL"):
         return f'<td class="{c.lower()}">{c}</td>'
+    if c in ("WORSE", "CHANGED", "MISSING", "worse", "changed", "missing"):
+        return f'<td class="fail">{c}</td>'
+    if c.startswith("better"):
+        return f'<td class="pass">{c}</td>'
     return f"<td>{_inline_html(c)}</td>"
 
 
@@ -141,9 +219,11 @@ def render_html(result: dict, notes: list, pngs: dict) -> str:
              f"<code>{html.escape(result['case'])}</code>, kind {html.escape(result['kind'])}, "
              f"mode <code>{html.escape(result['mode'])}</code>, generated "
              f"{html.escape(result['generated'])}</p>",
+             *([f"<p><b>{html.escape(baseline_heading(result['baseline']))}</b></p>"]
+               if result.get("baseline") and result["baseline"].get("status") != "no policy" else []),
              "<h2>What is compared</h2>", f"<p>{_inline_html(ref['description'])}</p>",
              f"<p>Reference: {_inline_html(ref['source'])}</p>"]
-    parts += [f"<p>{_inline_html(p)}</p>" for p in notes]
+    parts += [f"<p>{_inline_html(p)}</p>" for p in list(notes) + baseline_notes(result)]
     for heading, head, rows in _tables(result):
         parts.append(f"<h2>{html.escape(heading)}</h2><table><tr>"
                      + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")

@@ -44,6 +44,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "moving_disk"
@@ -54,6 +55,9 @@ GALILEO_LIMIT = 0.02
 OFFSETS = {"simple": [0.0, 0.25, 0.5, 0.75], "bouzidi": [0.0]}  # sub-node shifts of the fixed disk, x h
 SCHEMES = [("bouzidi", "Bouzidi interpolated bounce-back"), ("simple", "simple bounce-back (Ladd)")]
 MACH_SWEEP = [32, 64, 128]  # C / U (full mode, Bouzidi)
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Steady drag on a disk moving at U through fluid at rest in a channel with walls at "
@@ -229,4 +233,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -35,6 +35,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "poiseuille"
@@ -54,6 +55,9 @@ VARIANTS = [  # (key, label, --set overrides, threshold kind)
     ("bgk_magic", "BGK, lambda = 1/2 + sqrt(3/16)",
      {"collision.model": "bgk", "collision.lambda": LAMBDA_MAGIC_BGK}, "exact"),
 ]
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Steady streamwise velocity u_x at every lattice node against the analytic "
@@ -174,4 +178,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -47,6 +47,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "stability"
@@ -82,6 +83,9 @@ ZH_FLUX_TOL = 0.05         # mass flux / lubrication flux H^3 (p_in - p_out)/(12
 ZH_SPREAD_TOL = 0.05       # max - min of the column mass flux along x / mean (steady: uniform)
 ZH_CHECKED_RATIO = 3.0     # ratios up to this one are thresholded (larger: reported)
 DIV_COST_LIMIT = 2.0       # % of a step at the default cadence run.divergence_every = 200
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Stability maps (bounded after a fixed step count; for the shear wave also the RMS "
@@ -666,4 +670,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -45,6 +45,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "zouhe_channel"
@@ -60,6 +61,9 @@ N_ERROR_CHECK = 32
 FLUX_LIMIT = 1e-8                # steady mass conservation column to column
 PRESSURE_LINEARITY_LIMIT = 1e-3  # max |p - linear fit| / dP along the centre line
 INLET_LIMIT = 1e-12              # Zou-He velocity inlet imposes the node values exactly
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+BASELINE = bl.Policy(path=HERE / "baseline.json")
 
 REFERENCE = {
     "description": "Steady u_x against the incompressible plane Poiseuille profile: (a) pressure "
@@ -251,4 +255,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -10,6 +10,7 @@ Figure: a named number with a sense and a tolerance (a dict, so that any kind of
      "ref": float (centre only), "rel": float, "abs": float}
     lower   worse when it grows (errors, residuals, counts of failed runs)
     higher  worse when it falls
+    small   worse when |value| grows (row errors and signed deviations that should be zero)
     centre  worse when |value - ref| grows (an observed order checked in [lo, hi]: ref = midpoint;
             a count checked == target: ref = target)
     both    a quantity whose right value the baseline does not know (a drag coefficient, a step
@@ -39,12 +40,15 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SENSES = ("lower", "higher", "centre", "both")
+SENSES = ("lower", "higher", "small", "centre", "both")
 FAILING = ("worse", "changed", "missing")
 # Status order in reports: what fails first, then what can be tightened, then the rest.
 STATUS_ORDER = ("worse", "changed", "missing", "better", "new", "same")
 # Row keys that are timings or machine-dependent: never figures of a regression baseline.
 TIMING_KEYS = ("wall_time_s", "mlups")
+# A row key holding one of these words is an error or deviation: lower is better.
+DEVIATION_WORDS = ("error", "err_", "_err", "rel_err", "dev", "resid", "drift", "minus", "diff",
+                   "imbalance", "leak", "mismatch")
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,10 @@ class Policy:
                     for <= and >=, half the width for [lo, hi]); 0 for == (counts: exact)
     row_floor       abs floor of a row figure as a fraction of the largest |value| of that column
                     in its variant (so that an entry near zero is judged on the column's scale)
+    error_abs       abs floor of a row error or deviation (a key holding one of DEVIATION_WORDS:
+                    lower is better), round-off level: an exact variant's 1e-14 may become 3e-14
+                    without regressing; 1e-12 in the figure's unit (relative, or SI) is far above
+                    round-off and far below any physical effect the cases measure
     rules           (glob on the figure name, Tol or SKIP), first match wins; names look like
                     "threshold: NAME" and "VARIANT, N = 16: KEY"
     rows            whether numeric row figures are figures (else thresholds only)
@@ -81,6 +89,7 @@ class Policy:
     abs: float = 0.0
     threshold_floor: float = 1e-2
     row_floor: float = 1e-9
+    error_abs: float = 1e-12
     rules: list = field(default_factory=list)
     rows: bool = True
     skip_keys: tuple = TIMING_KEYS
@@ -191,9 +200,11 @@ def figures_from_result(result: dict, policy: Policy) -> list:
                     continue
                 if any(fnmatch.fnmatchcase(k, p) for p in policy.skip_keys):
                     continue
-                sense = "lower" if (k == "error" or "err" in k.lower()) else "both"
+                is_err = any(w in k.lower() for w in DEVIATION_WORDS) or k.lower().startswith("err")
                 name = f"{var['name']}, N = {r.get('N')}: {k}"
-                add(_apply(policy, name, v, sense, None, policy.row_floor * col_max.get(k, 0.0)))
+                floor = policy.row_floor * col_max.get(k, 0.0)
+                add(_apply(policy, name, v, "small" if is_err else "both", None,
+                           max(floor, policy.error_abs) if is_err else floor))
     return out
 
 
@@ -216,6 +227,8 @@ def judge(f: dict, base: float) -> str:
         d = now - base
     elif s == "higher":
         d = base - now
+    elif s == "small":
+        d = abs(now) - abs(base)
     elif s == "centre":
         d = abs(now - f["ref"]) - abs(base - f["ref"])
     else:

@@ -41,7 +41,7 @@ def main(argv=None) -> int:
         print(f"gate_selftest: FAIL: no committed gate baseline in {committed}")
         return 1
     strict = [n for n, f in figs.items() if n.startswith("threshold: ") and f["sense"] == "lower"]
-    loose = next((n for n, f in figs.items() if n.endswith(": error") and f["sense"] == "lower"
+    loose = next((n for n, f in figs.items() if n.endswith(": error") and f["sense"] in ("lower", "small")
                   and not n.startswith("threshold: ")), None)
     if not strict or loose is None:
         print(f"gate_selftest: FAIL: {args.case} has no lower-is-better threshold figure or row error")

@@ -60,6 +60,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+from harness import baseline as bl  # noqa: E402
 from harness import cli, figures, report  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -539,6 +540,32 @@ def body(args):
     return result, pngs, notes
 
 
+# ---- throughput trend against the committed baseline (baseline.json): never gating ----------
+# Same-run ratios only (two measurements of one run divided, so that most of the machine's speed and
+# load cancels): kernel MLUPS / roofline, scene MLUPS / periodic BGK, the HET-like lattice part /
+# periodic BGK, speed-up 1 -> 2 threads. Higher is better; 10 % is about the spread of one
+# ratio between runs on the shared 2-core machine.
+TREND_KEYS = ("MLUPS / roofline", "/ periodic BGK", "lattice part / periodic BGK", "speed-up")
+
+
+def trend_figures(result, policy):
+    out = []
+    for var in result["variants"]:
+        for r in var["rows"]:
+            label = r.get("item") or ", ".join(f"{r[k]}" for k in ("kernel", "store", "scene") if k in r)
+            if "threads" in r:
+                label += f", {r['threads']} thread(s)"
+            for k in TREND_KEYS:
+                v = r.get(k)
+                if isinstance(v, (int, float)) and not isinstance(v, bool) and v == v:
+                    out.append(bl.figure(f"{label}: {k}", v, "higher", rel=policy.rel))
+    return out
+
+
+BASELINE = bl.Policy(path=HERE / "baseline.json", rel=0.10, gating=False, extract=trend_figures,
+                     why="Trend of the same-run ratios only (never judged); 10 % tolerance.")
+
+
 def safe_body(args):
     """body(), but a crash still gives a failing report of kind performance (not verification)."""
     try:
@@ -552,4 +579,4 @@ def safe_body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, safe_body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, safe_body, doc=__doc__, baseline=BASELINE))

@@ -46,7 +46,7 @@ def test_figures_take_thresholds_and_rows_but_no_timings():
     # abs floor of a threshold figure: 1 % of its limit's scale (round-off level for 1e-10)
     assert f["threshold: exact variant error"]["abs"] == pytest.approx(1e-12)
     assert f["threshold: runs that did not converge"]["abs"] == 0.0
-    assert f["bgk, N = 16: error"]["sense"] == "lower"
+    assert f["bgk, N = 16: error"]["sense"] == "small"
     assert f["bgk, N = 16: cd"]["sense"] == "both"
     assert f["bgk, N = 16: converged"]["value"] == 1.0
     assert "bgk, N = 8: observed_order" not in f          # None: not a figure

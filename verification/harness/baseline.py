@@ -45,7 +45,8 @@ FAILING = ("worse", "changed", "missing")
 # Status order in reports: what fails first, then what can be tightened, then the rest.
 STATUS_ORDER = ("worse", "changed", "missing", "better", "new", "same")
 # Row keys that are timings or machine-dependent: never figures of a regression baseline.
-TIMING_KEYS = ("wall_time_s", "mlups")
+TIMING_KEYS = ("wall_time_s", "mlups", "*wall*", "*steps_per_s*", "*steps/s*", "*mlups*",
+               "*cpu*", "*seconds*")
 # A row key holding one of these words is an error or deviation: lower is better.
 DEVIATION_WORDS = ("error", "err_", "_err", "rel_err", "dev", "resid", "drift", "minus", "diff",
                    "imbalance", "leak", "mismatch")
@@ -63,6 +64,13 @@ class Tol:
 SKIP = None  # a rule whose tolerance is SKIP leaves the matching figures out of the baseline
 
 
+DEFAULT_WHY = ("Default tolerances: the solver is deterministic (the same code gives the same bits, "
+               "with 1 or 2 threads), so 0.1 % relative is far above round-off and below any change of "
+               "the numerics worth reviewing; a threshold's figure gets at least 1 % of its limit "
+               "(10 % of a round-off limit: 1e-11 for an exact case's 1e-10), a row error or deviation at least 1e-12 "
+               "(round-off level), a count checked == n none.")
+
+
 @dataclass
 class Policy:
     """The regression tolerances of one case, stated next to its thresholds.
@@ -70,6 +78,9 @@ class Policy:
     rel, abs        default tolerance of every figure
     threshold_floor abs floor of a threshold's figure as a fraction of its limit's scale (|limit|
                     for <= and >=, half the width for [lo, hi]); 0 for == (counts: exact)
+    exact_floor     the same fraction for a limit at round-off level (<= exact_limit, e.g. 1e-10
+                    for an exact case): such a figure is round-off, which may double or triple
+                    with a harmless change of the order of operations
     row_floor       abs floor of a row figure as a fraction of the largest |value| of that column
                     in its variant (so that an entry near zero is judged on the column's scale)
     error_abs       abs floor of a row error or deviation (a key holding one of DEVIATION_WORDS:
@@ -88,6 +99,8 @@ class Policy:
     rel: float = 1e-3
     abs: float = 0.0
     threshold_floor: float = 1e-2
+    exact_floor: float = 1e-1
+    exact_limit: float = 1e-9
     row_floor: float = 1e-9
     error_abs: float = 1e-12
     rules: list = field(default_factory=list)
@@ -95,7 +108,7 @@ class Policy:
     skip_keys: tuple = TIMING_KEYS
     path: Path | None = None
     gating: bool = True
-    why: str = ""
+    why: str = DEFAULT_WHY
     extract: object = None  # optional callable(result, policy) -> figures (instead of the default)
 
     def rule_for(self, name: str):
@@ -183,8 +196,9 @@ def figures_from_result(result: dict, policy: Policy) -> list:
 
     for t in result.get("thresholds", []):
         sense, ref, scale = threshold_sense(str(t.get("limit", "")))
-        add(_apply(policy, f"threshold: {t['name']}", t.get("value"), sense, ref,
-                   policy.threshold_floor * scale))
+        frac = policy.exact_floor if 0.0 < scale <= policy.exact_limit and sense == "lower" \
+            else policy.threshold_floor
+        add(_apply(policy, f"threshold: {t['name']}", t.get("value"), sense, ref, frac * scale))
     if not policy.rows:
         return out
     for var in result.get("variants", []):
@@ -198,7 +212,7 @@ def figures_from_result(result: dict, policy: Policy) -> list:
             for k, v in r.items():
                 if k == "N" or not _is_number(v):
                     continue
-                if any(fnmatch.fnmatchcase(k, p) for p in policy.skip_keys):
+                if any(fnmatch.fnmatchcase(k.lower(), p) for p in policy.skip_keys):
                     continue
                 is_err = any(w in k.lower() for w in DEVIATION_WORDS) or k.lower().startswith("err")
                 name = f"{var['name']}, N = {r.get('N')}: {k}"

@@ -43,8 +43,8 @@ def test_figures_take_thresholds_and_rows_but_no_timings():
     f = figs()
     assert f["threshold: LSQ observed order"]["sense"] == "centre"
     assert f["threshold: LSQ observed order"]["ref"] == pytest.approx(2.0)
-    # abs floor of a threshold figure: 1 % of its limit's scale (round-off level for 1e-10)
-    assert f["threshold: exact variant error"]["abs"] == pytest.approx(1e-12)
+    # abs floor of a threshold figure: 1 % of its limit's scale, 10 % for a round-off limit
+    assert f["threshold: exact variant error"]["abs"] == pytest.approx(1e-11)
     assert f["threshold: runs that did not converge"]["abs"] == 0.0
     assert f["bgk, N = 16: error"]["sense"] == "small"
     assert f["bgk, N = 16: cd"]["sense"] == "both"
@@ -129,7 +129,7 @@ def test_roundoff_figure_judged_on_its_floor(tmp_path):
     bl.update(list(figs(roundoff=3e-14).values()), path, "gate", "fake")
     same = bl.compare(list(figs(roundoff=9e-14).values()), path, "gate")   # round-off noise
     assert same["regressions"] == 0
-    worse = bl.compare(list(figs(roundoff=5e-12).values()), path, "gate")  # still << 1e-10 limit
+    worse = bl.compare(list(figs(roundoff=5e-11).values()), path, "gate")  # still < 1e-10 limit
     assert [e["name"] for e in worse["entries"] if e["status"] == "worse"] == \
         ["threshold: exact variant error"]
 

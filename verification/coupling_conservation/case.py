@@ -66,7 +66,15 @@ FREE_STEPS = 10000
 SCHEMES = [("simple", "simple bounce-back (Ladd)"), ("bouzidi", "Bouzidi interpolated bounce-back")]
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+# (a) and the unexplained residuals are exact balances (round-off): the default floors. (b) 250 free
+# disks colliding for 10000 steps are chaotic: their drifts, masses and clearances move by a few
+# percent with any change of round-off: 5 %. (c) is throughput (timings): not a baseline figure.
+BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[
+    ("(c) throughput*", bl.SKIP),
+    ("(b) *: unexplained_*", bl.Tol(abs=1e-11, sense="small")),
+    ("(b) *", bl.Tol(rel=0.05)),
+    ("threshold: (b) *smallest distance*", bl.Tol(rel=0.05)),
+], why="Exact balances: round-off floors; (b) chaotic free disks: 5 %; (c) timings: not compared.")
 
 REFERENCE = {
     "description": "Exact conservation identities of the coupling, measured through the solver's own "

@@ -70,7 +70,13 @@ ORDER_MIN = 2.0         # drift after a fixed number of steps: a second-order sc
 MOMENTUM_LIMIT = 1e-12  # relative, round-off only
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+# The walled gas is chaotic: a change of round-off gives other trajectories, so its energy drift,
+# contacts and observed order move by a few percent without any regression: 5 % relative. The free
+# gas's momentum and angular momentum are conserved to round-off: their thresholds keep the
+# round-off floor (10 % of the 1e-12 limit).
+BASELINE = bl.Policy(path=HERE / "baseline.json", rel=0.05,
+                     why="Chaotic gas: 5 % relative; exact conservation figures: 10 % of their "
+                         "round-off limits (harness/baseline.py).")
 
 REFERENCE = {
     "description": "Total energy (kinetic + elastic) of 1000 elastic, frictionless disks in a walled box: "

@@ -61,7 +61,11 @@ KINETIC_BOUND = 1.0 + 1e-9   # stable Verlet on a spring started at zero elongat
                              # m v^2/2 + k x^2 (1 - (w dt/2)^2)/2 bounds the kinetic energy by the initial one
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+# Runs forced above the stable step grow exponentially: where they stop and how much energy they
+# reach amplify round-off, so the forced runs' rows get 5 %; counts and the other figures are exact
+# or deterministic (default).
+BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[("B, C: forced runs*", bl.Tol(rel=0.05))],
+                     why="Forced (diverging) runs: 5 %; counts exact; the rest default.")
 
 REFERENCE = {
     "description": "A DE step above dem.safety x dt_crit is refused (exit 2 naming dem.dt); a forced step above "

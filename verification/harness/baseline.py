@@ -127,10 +127,15 @@ def figure(name: str, value, sense: str = "both", rel: float = 1e-3, abs: float 
         raise ValueError(f"sense {sense!r} not in {SENSES}")
     if sense == "centre" and ref is None:
         raise ValueError("a centre figure needs ref")
-    f = {"name": name, "value": _num(value), "sense": sense, "rel": float(rel), "abs": float(abs)}
+    f = {"name": name, "value": _num(value), "sense": sense, "rel": _round3(rel), "abs": _round3(abs)}
     if sense == "centre":
         f["ref"] = float(ref)
     return f
+
+
+def _round3(x) -> float:
+    """A tolerance to 3 significant digits (it reads in the baseline file; no false precision)."""
+    return float(f"{float(x):.3g}")
 
 
 def _num(v):

@@ -553,8 +553,7 @@ def trend_figures(result, policy):
     for var in result["variants"]:
         for r in var["rows"]:
             label = r.get("item") or ", ".join(f"{r[k]}" for k in ("kernel", "store", "scene") if k in r)
-            if "threads" in r:
-                label += f", {r['threads']} thread(s)"
+            label += f", {r['threads']} thread(s)" if "threads" in r else f", N = {r.get('N')}"
             for k in TREND_KEYS:
                 v = r.get(k)
                 if isinstance(v, (int, float)) and not isinstance(v, bool) and v == v:

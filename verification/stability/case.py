@@ -85,7 +85,14 @@ ZH_CHECKED_RATIO = 3.0     # ratios up to this one are thresholded (larger: repo
 DIV_COST_LIMIT = 2.0       # % of a step at the default cadence run.divergence_every = 200
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+# The divergence-scan cost is timing: not a baseline figure. A map cell that diverges stops where
+# round-off growth crosses the detection level: its steps get 5 %; the rest is deterministic.
+BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[
+    ("threshold: divergence scan*", bl.SKIP),
+    ("divergence-scan cost*", bl.SKIP),
+    ("map *: steps*", bl.Tol(rel=0.05)),
+    ("map *: error_step*", bl.Tol(rel=0.05, sense="both")),
+], why="Timings not compared; diverging map cells' stop step 5 %; the rest default.")
 
 REFERENCE = {
     "description": "Stability maps (bounded after a fixed step count; for the shear wave also the RMS "

@@ -18,9 +18,14 @@ Figure: a named number with a sense and a tolerance (a dict, so that any kind of
     tolerance width = max(rel * |baseline value|, abs)
 
 The API any case plugs into (verification cases through cli.execute, the benchmark's trend, later
-the HET validation):
+the HET validation with its deterministic quantities per seed):
+    gate(figures, path, mode, case, write=False, gating=True) -> (comparison, printable lines)
     compare(figures, path, mode, gating=True)   -> comparison dict (stored as result["baseline"])
     update(figures, path, mode, case)           -> lines saying what changed; writes the file
+e.g. figs = [figure("seed 1: eroded mass at 40 s", m, "both", rel=1e-3), ...];
+     cmp, out = gate(figs, HERE / "baseline.json", mode, "het", write=args.update_baseline);
+     result["baseline"] = cmp (report.py renders it; index.py lists its regressions); fail on
+     cmp["regressions"].
 Verification cases describe their tolerances with a Policy (next to their thresholds in case.py),
 and figures_from_result(result, policy) turns a result dict into figures: every threshold value
 and every numeric row figure except timings.
@@ -401,6 +406,13 @@ def update(figures: list, path, mode: str, case: str) -> list:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(dumps(data))
     return msgs + [f"baseline {mode} written: {path} ({len(new)} figures, {len(msgs)} changes)"]
+
+
+def gate(figures: list, path, mode: str, case: str, write: bool = False, gating: bool = True):
+    """Write the baseline first if asked (write=True), then compare: (comparison, lines to print)."""
+    out = update(figures, path, mode, case) if write else []
+    cmp = compare(figures, path, mode, gating=gating)
+    return cmp, out + lines(cmp)
 
 
 # ---- command line: baselines from reports already written ---------------------------------------

@@ -235,3 +235,18 @@ def test_index_lists_improvements_first(tmp_path, capsys):
     assert imd.index("better: bgk, N = 16: error") < imd.index("## Cases")
     page = (tmp_path / "reports" / "index.html").read_text()
     assert "Regressions against the baselines (0)" in page
+
+
+def test_gate_for_other_kinds_of_case(tmp_path):
+    """The plug-in a validation case (HET: figures per seed) or the benchmark uses."""
+    path = tmp_path / "het" / "baseline.json"
+    figs = [bl.figure("seed 1: eroded mass at 40 s [kg/m]", 0.012, "both", rel=1e-3),
+            bl.figure("seed 1: erosion coefficient", 3.1e-4, "both", rel=1e-3)]
+    cmp, out = bl.gate(figs, path, "reduced", "het")
+    assert cmp["status"] == "no baseline" and cmp["regressions"] == 0
+    cmp, out = bl.gate(figs, path, "reduced", "het", write=True)
+    assert any("written" in x for x in out) and cmp["regressions"] == 0
+    figs[0]["value"] = 0.013
+    cmp, out = bl.gate(figs, path, "reduced", "het")
+    assert cmp["regressions"] == 1
+    assert "CHANGED  seed 1: eroded mass at 40 s [kg/m]: baseline 0.012, now 0.013, tolerance 1.2e-05" in out

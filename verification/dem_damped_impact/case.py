@@ -78,7 +78,8 @@ LIMIT_N1000 = 1e-3   # relative error at dt = t_c / 1000 (acceptance criterion)
 ORDER_MIN = 1.9      # second-order scheme (velocity Verlet, Hairer, Lubich & Wanner 2006)
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+# Rows of one N are told apart by e (row_id); the default tolerances otherwise.
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("e",))
 
 REFERENCE = {
     "description": "Head-on impact with the linear spring-dashpot F = kn delta + c d(delta)/dt, "

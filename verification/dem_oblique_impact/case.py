@@ -75,7 +75,8 @@ CONVENTIONS = {"gate": ("disk",), "full": ("disk", "sphere")}
 LIMIT_SLIDING = 1e-2   # gross sliding: rigid-body impulse result within 1 % (acceptance criterion)
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+# Rows of one N are told apart by theta_deg (row_id); the default tolerances otherwise.
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("theta_deg",))
 
 REFERENCE = {
     "description": "Oblique impact of a free disk on a wall at constant speed V and incident angle theta: "

@@ -95,6 +95,9 @@ class Policy:
     rules           (glob on the figure name, Tol or SKIP), first match wins; names look like
                     "threshold: NAME" and "VARIANT, N = 16: KEY"
     rows            whether numeric row figures are figures (else thresholds only)
+    row_id          row keys that identify a row besides N (e.g. ("lambda", "Ma") of a map), named
+                    in the figure's name: "VARIANT, N = 32, lambda = 0.8, Ma = 0.1: KEY"; rows
+                    not told apart so get "#2", "#3" in their order
     skip_keys       row keys never taken (timings); globs
     path            the baseline file (default: baseline.json beside case.py)
     gating          False: compared and reported as a trend, never failing (throughput)
@@ -110,6 +113,7 @@ class Policy:
     error_abs: float = 1e-12
     rules: list = field(default_factory=list)
     rows: bool = True
+    row_id: tuple = ()
     skip_keys: tuple = TIMING_KEYS
     path: Path | None = None
     gating: bool = True
@@ -196,7 +200,8 @@ def figures_from_result(result: dict, policy: Policy) -> list:
     out, seen = [], {}
 
     def add(f):
-        if f is None or f["value"] is None:
+        # NaN is not a figure (result.json stores it as null): a figure that turns NaN is missing
+        if f is None or f["value"] is None or not math.isfinite(f["value"]):
             return
         k = seen.get(f["name"], 0)
         seen[f["name"]] = k + 1
@@ -225,7 +230,11 @@ def figures_from_result(result: dict, policy: Policy) -> list:
                 if any(fnmatch.fnmatchcase(k.lower(), p) for p in policy.skip_keys):
                     continue
                 is_err = any(w in k.lower() for w in DEVIATION_WORDS) or k.lower().startswith("err")
-                name = f"{var['name']}, N = {r.get('N')}: {k}"
+                if k in policy.row_id:
+                    continue
+                ids = "".join(f", {i} = {r[i]:.6g}" if isinstance(r[i], float) else f", {i} = {r[i]}"
+                              for i in policy.row_id if r.get(i) is not None)
+                name = f"{var['name']}, N = {r.get('N')}{ids}: {k}"
                 floor = policy.row_floor * col_max.get(k, 0.0)
                 add(_apply(policy, name, v, "small" if is_err else "both", None,
                            max(floor, policy.error_abs) if is_err else floor))

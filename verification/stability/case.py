@@ -87,7 +87,8 @@ DIV_COST_LIMIT = 2.0       # % of a step at the default cadence run.divergence_e
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
 # The divergence-scan cost is timing: not a baseline figure. A map cell that diverges stops where
 # round-off growth crosses the detection level: its steps get 5 %; the rest is deterministic.
-BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[
+BASELINE = bl.Policy(path=HERE / "baseline.json",
+                     row_id=("lambda", "Ma", "point", "model", "hard_case"), rules=[
     ("threshold: divergence scan*", bl.SKIP),
     ("divergence-scan cost*", bl.SKIP),
     ("map *: steps*", bl.Tol(rel=0.05)),

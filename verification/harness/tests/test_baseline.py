@@ -250,3 +250,15 @@ def test_gate_for_other_kinds_of_case(tmp_path):
     cmp, out = bl.gate(figs, path, "reduced", "het")
     assert cmp["regressions"] == 1
     assert "CHANGED  seed 1: eroded mass at 40 s [kg/m]: baseline 0.012, now 0.013, tolerance 1.2e-05" in out
+
+
+def test_rows_named_by_their_id_keys_and_nan_is_no_figure():
+    rows = [{"N": 32, "lambda": 0.8, "Ma": 0.1, "error": 1e-3},
+            {"N": 32, "lambda": 0.8, "Ma": 0.4, "error": float("nan")},
+            {"N": 32, "lambda": 1.0, "Ma": 0.1, "error": 2e-3}]
+    res = report.make_result("m", "t", REF, {}, [{"name": "map", "rows": rows}], [], [], "gate")
+    names = [f["name"] for f in bl.figures_from_result(res, bl.Policy(row_id=("lambda", "Ma")))]
+    assert names == ["map, N = 32, lambda = 0.8, Ma = 0.1: error", "map, N = 32, lambda = 1, Ma = 0.1: error"]
+    # without ids, rows of equal N are numbered in order
+    names = [f["name"] for f in bl.figures_from_result(res, bl.Policy())]
+    assert "map, N = 32: error #2" in names and "map, N = 32: lambda #3" in names

@@ -4,9 +4,10 @@
     /usr/bin/python3 verification/harness/gate_selftest.py --case poiseuille --lbde PATH --reports DIR
                                                            --work DIR
 
-Copies the case's committed gate-mode baseline, makes it stricter than the solver for every
-threshold figure whose better side is "lower" (each baseline value moved below what the committed
-baseline says by ten tolerances) and looser for one row error (moved above by ten tolerances),
+Copies the case's committed gate-mode baseline, makes it stricter than the solver for every error
+whose better side is below and that is not round-off (each baseline value moved down by ten
+tolerances: for poiseuille's BGK errors 1 %) and looser for the last such error (moved up by ten
+tolerances),
 runs the case in gate mode against that copy and checks that:
     the case fails (exit 1) although every threshold passes;
     it prints one WORSE line per tightened figure (name, baseline, now, tolerance), and nothing else
@@ -40,17 +41,19 @@ def main(argv=None) -> int:
     if not figs:
         print(f"gate_selftest: FAIL: no committed gate baseline in {committed}")
         return 1
-    strict = [n for n, f in figs.items() if n.startswith("threshold: ") and f["sense"] == "lower"]
-    loose = next((n for n, f in figs.items() if n.endswith(": error") and f["sense"] in ("lower", "small")
-                  and not n.startswith("threshold: ")), None)
-    if not strict or loose is None:
-        print(f"gate_selftest: FAIL: {args.case} has no lower-is-better threshold figure or row error")
+    def width(f):
+        return max(f["rel"] * abs(f["value"]), f["abs"])
+
+    # figures with a better side below, far enough from zero to be made stricter (not round-off)
+    cands = [n for n, f in figs.items()
+             if f["sense"] in ("lower", "small") and f["value"] - 10.0 * width(f) > 0.0]
+    if len(cands) < 2:
+        print(f"gate_selftest: FAIL: {args.case} has fewer than two errors to tighten and loosen")
         return 1
-    for n in strict:
-        f = figs[n]
-        f["value"] = f["value"] - 10.0 * max(f["rel"] * abs(f["value"]), f["abs"]) - 1e-300
-    f = figs[loose]
-    f["value"] = f["value"] + 10.0 * max(f["rel"] * abs(f["value"]), f["abs"]) + 1e-300
+    strict, loose = cands[:-1], cands[-1]
+    for n in strict:                      # ten tolerances better than what the solver gives
+        figs[n]["value"] -= 10.0 * width(figs[n])
+    figs[loose]["value"] += 10.0 * width(figs[loose])
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
     tmp = work / "stricter_baseline.json"

@@ -6,6 +6,9 @@ Modules:
     thresholds  named acceptance checks (value, limit, pass)
     figures     matplotlib helpers (profiles, convergence, work-precision)
     report      result.json + report.md + self-contained report.html
+    baseline    committed per-case baselines of the figures, regression tolerances, the gate
+                (compare, update; `baseline.py update|check --reports DIR` from written reports)
+    gate_selftest  shows on a real case that a baseline stricter than the solver fails it
     index       reports/index.md and reports/index.html over every result.json
     cli         the command line shared by every verification case
 """

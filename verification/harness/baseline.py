@@ -6,7 +6,7 @@ inside the threshold. A figure better than its baseline beyond the tolerance pas
 baseline can be tightened.
 
 Figure: a named number with a sense and a tolerance (a dict, so that any kind of case can make one):
-    {"name": str, "value": float, "sense": "lower" | "higher" | "centre" | "both",
+    {"name": str, "value": float, "sense": "lower" | "higher" | "small" | "centre" | "both",
      "ref": float (centre only), "rel": float, "abs": float}
     lower   worse when it grows (errors, residuals, counts of failed runs)
     higher  worse when it falls
@@ -32,7 +32,9 @@ and every numeric row figure except timings.
 
 Baseline file (committed, one per case; one figure per line so that a change reads in the diff):
     {"case": ..., "modes": {"gate": {"figures": {NAME: {"value", "sense", ["ref",] "rel", "abs"}}},
-                            "full": {...}}}
+                            "full": {...}, ["extended": {...}]}}
+(extended = full mode with --extended, `ci/report --full`; compared with "full" until it has its
+own section: its extra runs' figures are then "new").
 It is written only by an explicit update (`case.py --update-baseline`, `run_all.py
 --update-baselines`, `ci/report --update-baselines`), never by a plain run.
 """
@@ -69,11 +71,11 @@ class Tol:
 SKIP = None  # a rule whose tolerance is SKIP leaves the matching figures out of the baseline
 
 
-DEFAULT_WHY = ("Default tolerances: the solver is deterministic (the same code gives the same bits, "
-               "with 1 or 2 threads), so 0.1 % relative is far above round-off and below any change of "
-               "the numerics worth reviewing; a threshold's figure gets at least 1 % of its limit "
-               "(10 % of a round-off limit: 1e-11 for an exact case's 1e-10), a row error or deviation at least 1e-12 "
-               "(round-off level), a count checked == n none.")
+DEFAULT_WHY = ("Default tolerances: the solver is deterministic (the same code gives the same "
+               "bits, with 1 or 2 threads), so 0.1 % relative is far above round-off and below any "
+               "change of the numerics worth reviewing; a threshold's figure gets at least 1 % of "
+               "its limit (10 % of a round-off limit: 1e-11 for an exact case's 1e-10), a row error "
+               "or deviation at least 1e-12 (round-off level), a count checked == n none.")
 
 
 @dataclass

@@ -282,6 +282,18 @@ def load(path) -> dict:
     return json.loads(path.read_text())
 
 
+REPO = Path(__file__).resolve().parents[2]
+
+
+def display_path(path) -> str:
+    """path relative to the repository when inside it (reports read the same on every machine)."""
+    p = Path(path).resolve()
+    try:
+        return p.relative_to(REPO).as_posix()
+    except ValueError:
+        return str(p)
+
+
 def compare(figures: list, path, mode: str, gating: bool = True) -> dict:
     """Compare figures with the baseline file's mode section.
 
@@ -290,7 +302,7 @@ def compare(figures: list, path, mode: str, gating: bool = True) -> dict:
     "regressions": n} (regressions = figures worse, changed or missing; 0 when not gating)."""
     path = Path(path)
     section = load(path).get("modes", {}).get(mode)
-    out = {"path": str(path), "mode": mode, "gating": bool(gating), "entries": [], "counts": {},
+    out = {"path": display_path(path), "mode": mode, "gating": bool(gating), "entries": [], "counts": {},
            "regressions": 0}
     if section is None:
         out["status"] = "no baseline"
@@ -412,11 +424,11 @@ def update(figures: list, path, mode: str, case: str) -> list:
             msgs.append(f"changed  {name}: {'; '.join(what)}")
     msgs += [f"removed  {name}: {_g(o.get('value'))}" for name, o in old.items() if name not in new]
     if not msgs and path.is_file():
-        return [f"baseline {mode} unchanged: {path}"]
+        return [f"baseline {mode} unchanged: {display_path(path)}"]
     data["modes"][mode] = {"figures": new}
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(dumps(data))
-    return msgs + [f"baseline {mode} written: {path} ({len(new)} figures, {len(msgs)} changes)"]
+    return msgs + [f"baseline {mode} written: {display_path(path)} ({len(new)} figures, {len(msgs)} changes)"]
 
 
 def gate(figures: list, path, mode: str, case: str, write: bool = False, gating: bool = True):

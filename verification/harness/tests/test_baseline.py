@@ -75,7 +75,7 @@ def test_same_run_against_its_own_baseline_is_all_same(tmp_path):
     assert set(cmp["counts"]) == {"same"}
     # an update that changes nothing leaves the file alone and says so
     text = path.read_text()
-    assert bl.update(list(figs().values()), path, "gate", "fake") == [f"baseline gate unchanged: {path}"]
+    assert bl.update(list(figs().values()), path, "gate", "fake") == [f"baseline gate unchanged: {bl.display_path(path)}"]
     assert path.read_text() == text
     # one figure per line, valid JSON
     data = json.loads(text)

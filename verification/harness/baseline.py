@@ -195,6 +195,20 @@ def _apply(policy: Policy, name: str, value, sense: str, ref, floor: float):
     return figure(name, value, sense, rel, ab, ref)
 
 
+def variant_label(name: str) -> str:
+    """A variant's name without its trailing explanation in parentheses ("(error = ..., N column
+    unused)", 20 characters or more), which the report shows once and a figure name need not repeat."""
+    if not name.endswith(")"):
+        return name
+    depth = 0
+    for i in range(len(name) - 1, -1, -1):
+        depth += {")": 1, "(": -1}.get(name[i], 0)
+        if depth == 0:
+            short = name[:i].rstrip()
+            return short if short and len(name) - i >= 20 else name
+    return name
+
+
 def figures_from_result(result: dict, policy: Policy) -> list:
     """Every threshold value and (policy.rows) every numeric row figure but timings, as figures."""
     if policy.extract is not None:
@@ -236,7 +250,7 @@ def figures_from_result(result: dict, policy: Policy) -> list:
                     continue
                 ids = "".join(f", {i} = {r[i]:.6g}" if isinstance(r[i], float) else f", {i} = {r[i]}"
                               for i in policy.row_id if r.get(i) is not None)
-                name = f"{var['name']}, N = {r.get('N')}{ids}: {k}"
+                name = f"{variant_label(var['name'])}, N = {r.get('N')}{ids}: {k}"
                 floor = policy.row_floor * col_max.get(k, 0.0)
                 add(_apply(policy, name, v, "small" if is_err else "both", None,
                            max(floor, policy.error_abs) if is_err else floor))

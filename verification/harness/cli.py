@@ -67,7 +67,12 @@ def apply_baseline(case: str, result: dict, policy, mode: str, path=None, update
     figs = bl.figures_from_result(result, policy)
     out = []
     if update:
-        if result["verdict"] == "pass":
+        full = bl.load(path).get("modes", {}).get("full", {}).get("figures", {})
+        if result["verdict"] == "pass" and mode == "extended" and full and all(
+                f["name"] in full and full[f["name"]]["value"] == f["value"] for f in figs) \
+                and len(full) == len(figs):
+            out.append("baseline extended: the same figures as the full baseline, not written twice")
+        elif result["verdict"] == "pass":
             out += bl.update(figs, path, mode, case)
         else:
             out.append(f"baseline NOT updated: the case fails its thresholds ({path})")

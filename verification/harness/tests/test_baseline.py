@@ -262,3 +262,14 @@ def test_rows_named_by_their_id_keys_and_nan_is_no_figure():
     # without ids, rows of equal N are numbered in order
     names = [f["name"] for f in bl.figures_from_result(res, bl.Policy())]
     assert "map, N = 32: error #2" in names and "map, N = 32: lambda #3" in names
+
+
+def test_extended_compares_with_full_until_it_has_its_own(tmp_path, capsys):
+    rc, out, _ = run_case(tmp_path, capsys, {}, ["--mode", "full", "--update-baseline"])
+    assert rc == 0 and "baseline full written" in out
+    # --extended with the same figures: compared with full, nothing written twice
+    rc, out, data = run_case(tmp_path, capsys, {}, ["--mode", "full", "--extended", "--update-baseline"])
+    assert rc == 0 and "not written twice" in out and data["baseline"]["mode"] == "full"
+    assert set(bl.load(tmp_path / "case" / "baseline.json")["modes"]) == {"full"}
+    rc, out, data = run_case(tmp_path, capsys, {"err": 2e-3}, ["--mode", "full", "--extended"])
+    assert rc == 1 and "WORSE" in out

@@ -43,8 +43,7 @@ def collect(reports_root: Path) -> list:
                         "n_pass": sum(1 for t in thr if t.get("pass")), "n_thr": len(thr),
                         "baseline": baseline_text(b),
                         "regressions": regress if gating else [],
-                        "improvements": better if gating else [],
-                        "trend": (regress + better) if not gating else []})
+                        "improvements": better if gating else []})
     rank = {k: i for i, k in enumerate(KIND_ORDER)}
     entries.sort(key=lambda e: (rank.get(e["kind"], len(rank)), e["kind"], e["case"]))
     return entries

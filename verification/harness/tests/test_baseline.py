@@ -273,3 +273,27 @@ def test_extended_compares_with_full_until_it_has_its_own(tmp_path, capsys):
     assert set(bl.load(tmp_path / "case" / "baseline.json")["modes"]) == {"full"}
     rc, out, data = run_case(tmp_path, capsys, {"err": 2e-3}, ["--mode", "full", "--extended"])
     assert rc == 1 and "WORSE" in out
+
+
+VERIFICATION = Path(__file__).resolve().parents[2]
+
+
+def committed(case, mode, name):
+    """One figure of a committed baseline, as a figure dict (value, sense, tolerance)."""
+    e = bl.load(VERIFICATION / case / "baseline.json")["modes"][mode]["figures"][name]
+    return bl.figure(name, e["value"], e["sense"], e["rel"], e["abs"], e.get("ref"))
+
+
+@pytest.mark.parametrize("case, mode, name, now", [
+    # the issue's examples: inside their thresholds (0.5 %; 1.9..2.1), caught by the baselines
+    ("disk_drag", "full", "threshold: Bouzidi interpolated bounce-back: C_D relative error at D/h = 40",
+     0.0049),
+    ("disk_drag", "full", "Bouzidi interpolated bounce-back, N = 40: error", 0.0049),
+    ("poiseuille", "gate", "threshold: BGK, lambda = 1.1: LSQ observed order, N = 8..32", 1.93),
+])
+def test_committed_baselines_catch_the_issue_examples(tmp_path, case, mode, name, now):
+    f = committed(case, mode, name)
+    assert bl.judge(f, f["value"]) == "same"
+    g = dict(f, value=now)
+    assert bl.judge(g, f["value"]) == "worse"
+

@@ -291,7 +291,7 @@ def committed(case, mode, name):
     ("disk_drag", "full", "Bouzidi interpolated bounce-back, N = 40: error", 0.0049),
     ("poiseuille", "gate", "threshold: BGK, lambda = 1.1: LSQ observed order, N = 8..32", 1.93),
 ])
-def test_committed_baselines_catch_the_issue_examples(tmp_path, case, mode, name, now):
+def test_committed_baselines_catch_the_issue_examples(case, mode, name, now):
     f = committed(case, mode, name)
     assert bl.judge(f, f["value"]) == "same"
     g = dict(f, value=now)

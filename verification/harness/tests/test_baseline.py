@@ -297,3 +297,24 @@ def test_committed_baselines_catch_the_issue_examples(case, mode, name, now):
     g = dict(f, value=now)
     assert bl.judge(g, f["value"]) == "worse"
 
+
+
+def test_benchmark_trend_is_same_run_ratios_and_never_gates(tmp_path):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("perf_case", VERIFICATION / "performance" / "case.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    pol = mod.BASELINE
+    assert pol.gating is False
+    rows = [{"N": 1, "kernel": "bgk", "store": "in_place", "mlups": 300.0, "MLUPS / roofline": 0.8},
+            {"N": 2, "item": "drag scene", "speed-up": 1.7, "1 thread": 10.0}]
+    res = report.make_result("benchmark", "t", REF, {}, [{"name": "v", "rows": rows}], [], [], "full",
+                             kind="performance")
+    figs = bl.figures_from_result(res, pol)
+    assert [(f["name"], f["sense"]) for f in figs] == [("bgk, in_place, N = 1: MLUPS / roofline", "higher"),
+                                                       ("drag scene, N = 2: speed-up", "higher")]
+    path = tmp_path / "baseline.json"
+    bl.update(figs, path, "full", "benchmark")
+    figs[1]["value"] = 1.0                                   # 40 % slower scaling: a trend, not a failure
+    cmp = bl.compare(figs, path, "full", gating=pol.gating)
+    assert cmp["counts"]["worse"] == 1 and cmp["regressions"] == 0

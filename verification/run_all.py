@@ -2,7 +2,7 @@
 """Run every verification case (verification/*/case.py) in one mode, then write the report index.
 
     /usr/bin/python3 verification/run_all.py --lbde PATH --reports DIR [--mode full|gate] [--work DIR]
-                                             [--jobs N]
+                                             [--jobs N] [--update-baselines]
 
 Cases are discovered, not listed: any folder of verification/ (one level, or two for groups such
 as verification/dem/<case>/) holding a case.py is a case. Exit status is non-zero if any fails.
@@ -13,6 +13,9 @@ The longest cases start first, so that no core idles at the end while one long c
 the durations of the last run in this mode (DURATIONS in the reports folder), and for cases not
 timed yet the line `RUNS_LONG = True` in their case.py. Such a case also gets LBDE_CASE_JOBS =
 --jobs: it runs that many of its independent solver runs at a time.
+Every case compares its figures with its committed baseline for the mode (harness/baseline.py);
+--update-baselines makes each passing case write its figures as that baseline instead, printing
+what changed (review the diff of verification/*/baseline.json, then commit it).
 """
 import argparse
 import concurrent.futures
@@ -59,6 +62,8 @@ def main(argv=None) -> int:
     ap.add_argument("--mode", choices=("gate", "full"), default="full")
     ap.add_argument("--work", help="folder for solver outputs (default: temporary per case)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="cases at a time (default: cores)")
+    ap.add_argument("--update-baselines", action="store_true",
+                    help="each passing case writes its figures as its committed baseline for the mode")
     args = ap.parse_args(argv)
     if not args.lbde:
         ap.error("--lbde PATH or LBDE is required")
@@ -73,6 +78,8 @@ def main(argv=None) -> int:
                "--mode", args.mode]
         if args.work:
             cmd += ["--work", str(Path(args.work) / name)]
+        if args.update_baselines:
+            cmd.append("--update-baseline")
         t0 = time.time()
         alone = runs_alone(case)
         case_env = dict(os.environ, MPLBACKEND="Agg") if alone else dict(env)

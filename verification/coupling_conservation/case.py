@@ -52,6 +52,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import cli, figures, report  # noqa: E402
+from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
 CASE = "coupling_conservation"
@@ -63,6 +64,17 @@ BUDGET_P_LIMIT = 1e-10  # (b) unexplained momentum / initial fluid momentum (sam
 BUDGET_M_LIMIT = 1e-10  # (b) unexplained mass / fluid mass (round-off of 1e4 sweeps of 1.6e5 nodes)
 FREE_STEPS = 10000
 SCHEMES = [("simple", "simple bounce-back (Ladd)"), ("bouzidi", "Bouzidi interpolated bounce-back")]
+
+# --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
+# (a) and the unexplained residuals are exact balances (round-off): the default floors. (b) 250 free
+# disks colliding for 10000 steps are chaotic: their drifts, masses and clearances move by a few
+# percent with any change of round-off: 5 %. (c) is throughput (timings): not a baseline figure.
+BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[
+    ("(c) throughput*", bl.SKIP),
+    ("(b) *: unexplained_*", bl.Tol(abs=1e-11, sense="small")),
+    ("(b) *", bl.Tol(rel=0.05)),
+    ("threshold: (b) *smallest distance*", bl.Tol(rel=0.05)),
+], why="Exact balances: round-off floors; (b) chaotic free disks: 5 %; (c) timings: not compared.")
 
 REFERENCE = {
     "description": "Exact conservation identities of the coupling, measured through the solver's own "
@@ -276,4 +288,4 @@ def body(args):
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__))
+    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))

@@ -1,20 +1,18 @@
 #!/usr/bin/env python3
-"""Hole Erosion Test validation (paper sections 2.4 and 3): runs and report.
+"""Hole Erosion Test validation (paper sections 2.4 and 3): the campaign of runs and its report.
 
-Modes
-  smoke    (ctest, label `validation`): the whole chain on a small box for a few LB steps: no
-           NaN, the mass of the sample accounted for (remaining + removed = M0), eroded disks
-           removed. A sink laid over part of the sample forces removals to happen.
-  reduced  (ci/report default): the paper's geometry and dP for the three cohesions over
-           REDUCED_TIME = 40 s, with the scene's damping (Cundall local damping 0.2, YADE's
-           default), plus the damping study: the same three samples undamped over STUDY_TIME;
-           then every cohesion that did not erode at the paper's dP (final Me/M0 < 1 %) once more
-           at ONSET_FACTOR x dP over STUDY_TIME, the onset study's point (about 11 minutes).
-  full     (ci/report --full): the same over FULL_TIME, the damping study over FULL_TIME / 2,
-           plus the onset study: a sweep in dP (ONSET_DP) for every cohesion. A study run the
-           solver stops as diverged is kept as a point of its study (e.g. dP beyond the lattice's
-           low-Mach range).
-Usage: case.py --lbde PATH --reports DIR --mode smoke|reduced|full --work DIR
+Runs the Snakemake workflow validation/het/workflow/Snakefile on the configuration of the mode:
+  smoke    (ctest, label `validation`): config/smoke.yaml, the whole workflow (every rule, a study,
+           a grid level, a dP sweep) on a 6 mm x 2 mm box for 20 LB steps, then checks each main
+           run: no NaN, the mass of the sample accounted for (remaining + removed = M0), eroded
+           disks removed (a sink laid over part of the sample forces removals), and the report.
+  reduced  (ci/report): config/default.yaml, the ensemble (seeds x cohesions at the paper's dP).
+  full     (ci/report --full): config/full.yaml, more seeds, the studies, grid convergence, the
+           regime map.
+An interrupted campaign resumes with the same command: finished runs are kept, a killed run continues
+from its checkpoint. While it runs, a line every PROGRESS_EVERY s: runs done / total and the ETA.
+Usage: case.py --lbde PATH --reports DIR --mode smoke|reduced|full --work DIR [--cores N]
+               [--profile DIR] [--config KEY=VALUE ...]
 """
 from __future__ import annotations
 
@@ -22,37 +20,85 @@ import argparse
 import csv
 import json
 import math
+import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+WORKFLOW = HERE / "workflow"
 sys.path.insert(0, str(HERE))
-import run_het  # noqa: E402
+sys.path.insert(0, str(WORKFLOW))
+import campaign  # noqa: E402
 
-REDUCED_TIME = 40.0        # s simulated per run (ci/report default)
-STUDY_TIME = 20.0          # s simulated per undamped run of the damping study (ci/report default)
-FULL_TIME = 80.0           # s simulated per run (ci/report --full)
-STUDY_DAMPING = 0.0        # the damping study's runs: Cundall local damping off
-ONSET_DP = (0.1, 0.4, 0.8)  # Pa: the dP sweep of the onset study (plus the paper's 0.2), every cohesion
-ONSET_FACTOR = 2.0         # reduced mode: a cohesion that does not erode at dP is run at 2 dP
-ONSET_FRACTION = 0.01      # "does not erode": final Me/M0 below 1 % (report.py, the same level)
+CONFIGS = {"smoke": "smoke.yaml", "reduced": "default.yaml", "full": "full.yaml"}
+PROGRESS_EVERY = 60.0  # s of wall time between campaign progress lines
+SNAKEMAKE = ["/usr/bin/python3", "-m", "snakemake"]
 
 
-def smoke(lbde: str, work: Path) -> int:
-    """A few LB steps of the full chain on a 6 mm x 2 mm box; returns the number of failed checks."""
-    l, H = 0.006, 0.002
-    sample = run_het.prepare_sample(lbde, work, l, H)
-    xs = sample["x_in"] + 0.25 * sample["L"]
-    sets = ["output.vtk=false", "output.monitor_every=1", "output.particle_series_every=10",
-            "output.fields_csv_every=10",
-            # the inlet guard sink widened over the first quarter of the sample: those disks must go
-            f"sinks.1.max=[{xs!r}, {H!r}]"]
-    out = run_het.run_het(lbde, work, sample, 0.25, 0.2, 0.01, "smoke", extra_sets=sets)  # 20 LB steps
-    return check_smoke(out, sample, xs)
+def snakemake_cmd(lbde: str, work: Path, reports: Path, mode: str, cores: int, profile=None, extra=()) -> list:
+    cfg = WORKFLOW / "config" / CONFIGS[mode]
+    cmd = SNAKEMAKE + ["-s", str(WORKFLOW / "Snakefile"), "--directory", str(work), "--configfile", str(cfg),
+                       "--config", f"lbde={Path(lbde).resolve()}", f"reports={reports.resolve()}",
+                       f"cores={cores}", *extra,
+                       "--rerun-incomplete", "--keep-going", "--quiet", "rules"]
+    if profile:
+        cmd += ["--profile", str(profile)]
+    else:
+        cmd += ["--cores", str(cores)]
+    return cmd
 
 
-def check_smoke(out: Path, sample: dict, xs: float) -> int:
+def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, profile=None, extra=()) -> int:
+    """Snakemake in a subprocess; a progress line (runs done / total, ETA) every PROGRESS_EVERY s."""
+    work.mkdir(parents=True, exist_ok=True)
+    t0 = time.time()
+    (work / "campaign_times.json").write_text(json.dumps({"start": t0, "mode": mode, "cores": cores}))
+    cfg = campaign.load_config([WORKFLOW / "config" / CONFIGS[mode]])
+    import yaml
+    for kv in extra:  # the --config overrides, as snakemake reads them
+        k, v = kv.split("=", 1)
+        cfg[k] = yaml.safe_load(v)
+    cfg["cores"] = cores
+    camp = campaign.Campaign(cfg)
+    cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra)
+    print(f"[het campaign] mode {mode}: {len(camp.runs)} runs on {cores} core(s); " + " ".join(cmd), flush=True)
+    with subprocess.Popen(cmd) as proc:
+        while True:
+            try:
+                proc.wait(timeout=PROGRESS_EVERY)
+                break
+            except subprocess.TimeoutExpired:
+                print(campaign.progress(camp, work, time.time() - t0), flush=True)
+    print(campaign.progress(camp, work, time.time() - t0), flush=True)
+    print(f"[het campaign] snakemake exit {proc.returncode} after {time.time() - t0:.0f} s", flush=True)
+    return proc.returncode
+
+
+def smoke(lbde: str, work: Path, reports: Path, cores: int, profile=None) -> int:
+    """The smoke campaign and its checks; returns the number of failed checks."""
+    rc = run_campaign(lbde, work, reports, "smoke", cores, profile)
+    fails = int(rc != 0)
+    if rc != 0:
+        print(f"[het smoke] FAIL  snakemake exit {rc}")
+    camp = campaign.Campaign(campaign.load_config([WORKFLOW / "config" / CONFIGS["smoke"]]))
+    for tag in camp.groups["main"]:
+        spec = camp.runs[tag]
+        sample_file = work / "samples" / f"s{spec['seed']}" / "sample.json"
+        out = work / "runs" / tag
+        if not (out / "het_meta.json").is_file() or not sample_file.is_file():
+            print(f"[het smoke] FAIL  {tag}: no finished run")
+            fails += 1
+            continue
+        fails += check_smoke(out, json.loads(sample_file.read_text()), tag)
+    res = reports / "validation" / "het" / "result.json"
+    ok = res.is_file() and len(json.loads(res.read_text()).get("findings", [])) == 6
+    print(f"[het smoke] {'PASS' if ok else 'FAIL'}  ensemble report written with six findings ({res})")
+    return fails + (not ok)
+
+
+def check_smoke(out: Path, sample: dict, tag: str = "") -> int:
     s = json.loads((out / "summary.json").read_text())
     with open(out / "timeseries.csv") as f:
         rows = list(csv.DictReader(f))
@@ -62,7 +108,7 @@ def check_smoke(out: Path, sample: dict, xs: float) -> int:
 
     def check(ok, what):
         nonlocal fails
-        print(f"[het smoke] {'PASS' if ok else 'FAIL'}  {what}")
+        print(f"[het smoke] {'PASS' if ok else 'FAIL'}  {tag}: {what}")
         fails += not ok
 
     check(s["status"] == "ok", f"run status ok ({s['status']})")
@@ -79,52 +125,23 @@ def check_smoke(out: Path, sample: dict, xs: float) -> int:
     return fails
 
 
-def final_fraction(out: Path) -> float:
-    """Me/M0 at the end of a HET run (the last row of timeseries.csv, M0 from het_meta.json)."""
-    row = run_het.last_row(out / "timeseries.csv")
-    m0 = json.loads((out / "het_meta.json").read_text())["M0"]
-    return float(row["removed_mass"]) / float(m0) if row else 0.0
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lbde", required=True)
     ap.add_argument("--reports", required=True, type=Path)
-    ap.add_argument("--mode", choices=("smoke", "reduced", "full"), default="reduced")
+    ap.add_argument("--mode", choices=tuple(CONFIGS), default="reduced")
     ap.add_argument("--work", required=True, type=Path)
+    ap.add_argument("--cores", type=int, default=int(os.environ.get("LBDE_HET_CORES", os.cpu_count() or 1)),
+                    help="concurrent runs (each one `lbde run --threads 1`); default $LBDE_HET_CORES or the cores")
+    ap.add_argument("--profile", type=Path, help="a Snakemake profile (e.g. workflow/profiles/slurm)")
+    ap.add_argument("--config", nargs="*", default=[], help="further KEY=VALUE for snakemake --config")
     a = ap.parse_args()
     a.work = a.work.resolve()  # scene paths resolve against the scene's folder, so pass absolute ones
-    a.work.mkdir(parents=True, exist_ok=True)
+    a.reports = a.reports.resolve()
     if a.mode == "smoke":
-        sys.exit(1 if smoke(a.lbde, a.work) else 0)
-    T = REDUCED_TIME if a.mode == "reduced" else FULL_TIME
-    T_study = STUDY_TIME if a.mode == "reduced" else FULL_TIME / 2.0
-    sample = run_het.prepare_sample(a.lbde, a.work, run_het.L_BOX, run_het.L_BOX / 3.0)
-    jobs = run_het.default_jobs()  # concurrent runs, each single-threaded when more than one
-    thr = 1 if jobs > 1 else None
-    dp0 = run_het.DP_PAPER
-    calls = [lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp0, T, f"C{C:g}_dP{dp0:g}", threads=thr)
-             for C in run_het.COHESIONS]
-    # Damping study: the same samples with the DE damping off (every cohesion, the paper's dP).
-    calls += [lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp0, T_study, f"C{C:g}_dP{dp0:g}_undamped",
-                                          extra_sets=[f"dem.local_damping={STUDY_DAMPING!r}"], threads=thr,
-                                          allow_diverged=True)
-              for C in run_het.COHESIONS]
-    if a.mode == "full":
-        calls += [lambda C=C, dp=dp: run_het.run_het(a.lbde, a.work, sample, C, dp, T, f"C{C:g}_dP{dp:g}",
-                                                     threads=thr, allow_diverged=True)
-                  for C in run_het.COHESIONS for dp in ONSET_DP]
-    outs = run_het.parallel_runs(jobs, calls)
-    runs, extra = outs[:len(run_het.COHESIONS)], outs[len(run_het.COHESIONS):]
-    if a.mode == "reduced":  # the onset study's point for each cohesion that did not erode
-        idle = [C for C, out in zip(run_het.COHESIONS, runs) if final_fraction(out) < ONSET_FRACTION]
-        dp1 = ONSET_FACTOR * dp0
-        extra += run_het.parallel_runs(jobs, [
-            lambda C=C: run_het.run_het(a.lbde, a.work, sample, C, dp1, T_study, f"C{C:g}_dP{dp1:g}", threads=thr,
-                                        allow_diverged=True) for C in idle])
-    cmd = [sys.executable, str(HERE / "report.py"), "--runs", *map(str, runs), "--extra-runs", *map(str, extra),
-           "--reports", str(a.reports), "--mode", a.mode]
-    sys.exit(subprocess.run(cmd).returncode)
+        sys.exit(1 if smoke(a.lbde, a.work, a.reports, a.cores, a.profile) else 0)
+    extra = [*a.config] if a.config else []
+    sys.exit(run_campaign(a.lbde, a.work, a.reports, a.mode, a.cores, a.profile, extra))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,476 @@
+#!/usr/bin/python3
+"""HET validation report of a campaign (the workflow's `report` rule): the paper's findings judged on
+the ensemble of samples, the studies of the choices the paper leaves open, grid convergence, the
+regime map, the Mach and Reynolds numbers reached.
+
+    ensemble_report.py --work CAMPAIGN_DIR --config-json JSON --reports REPORTS
+
+Reads CAMPAIGN_DIR/runs/<tag>/analysis.json (analyse_run.py) for every run of the configuration
+(workflow/campaign.py) and writes REPORTS/validation/het/: result.json (the harness schema, kind
+"validation"), report.md, report.html (figures inlined) and the figures. The verdict is pass only if
+every finding is reproduced; the exit status is 0 whenever the report was written.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE / "workflow"))
+sys.path.insert(0, str(HERE.parents[1] / "verification"))
+import campaign as campaign_mod  # noqa: E402
+import report as single  # noqa: E402  (the harness-style rendering of the HET report)
+from analysis import ensemble, findings, stats  # noqa: E402
+from harness import figures as hfig  # noqa: E402
+from harness import report as hreport  # noqa: E402
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+CASE = "het"
+TITLE = "Hole Erosion Test: piping erosion of a cohesive 2D disk packing, judged on an ensemble of samples"
+ONSET_FRACTION = 0.01   # regime map: a run "erodes" when its final Me/M0 reaches 1 % (as report.py)
+COLLAPSE_BINS = 8       # regime map: quantile bins of a candidate loading for the collapse score
+COLOURS = single.COLOURS
+
+
+def _f(v, spec=".3g"):
+    if v is None:
+        return "–"
+    v = float(v)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return format(v, spec)
+
+
+def _ci(d, spec=".3g"):
+    return f"{_f(d['mean'], spec)} ± {_f(d['sd'], '.2g')} [{_f(d['lo'], spec)}, {_f(d['hi'], spec)}]"
+
+
+def load(work: Path, tags) -> dict:
+    out = {}
+    for t in tags:
+        p = work / "runs" / t / "analysis.json"
+        out[t] = json.loads(p.read_text())
+    return out
+
+
+def ens(recs, boot) -> ensemble.Ensemble:
+    return ensemble.Ensemble(recs, resamples=int(boot.get("resamples", 4000)),
+                             level=float(boot.get("level", 0.95)), seed=int(boot.get("seed", 0)))
+
+
+def verdict_cell(fd) -> str:
+    return fd.verdict.upper()
+
+
+# ----------------------------------------------------------------------------- figures
+
+def _bands(curves):
+    a = np.array([[np.nan if v is None else v for v in c] for c in curves], dtype=float)
+    with np.errstate(all="ignore"):
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return (np.nanmedian(a, axis=0), np.nanpercentile(a, 10, axis=0), np.nanpercentile(a, 90, axis=0))
+
+
+def fig_band(e: ensemble.Ensemble, key: str, ylabel: str, title: str):
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    drawn = False
+    for k, C in enumerate(e.cohesions):
+        rs = [e.get(s, C) for s in e.seeds if e.get(s, C) and key in e.get(s, C)["series"]]
+        if not rs:
+            continue
+        t = np.array(rs[0]["series"]["t"], dtype=float)
+        med, p10, p90 = _bands([r["series"][key] for r in rs])
+        c = COLOURS[k % 6]
+        ax.fill_between(t, p10, p90, color=c, alpha=0.25, lw=0)
+        ax.plot(t, med, "-", color=c, lw=1.5, label=f"C/d = {C:g} N/m: median of {len(rs)} samples, 10-90 % band")
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig
+
+
+def _binned(x, y, nbins=10):
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    x, y = x[ok], y[ok]
+    if x.size < 3:
+        return None
+    edges = np.unique(np.quantile(x, np.linspace(0, 1, nbins + 1)))
+    if edges.size < 2:
+        return None
+    k = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, edges.size - 2)
+    xc, med, lo, hi = [], [], [], []
+    for b in range(edges.size - 1):
+        sel = k == b
+        if sel.sum() >= 2:
+            xc.append(np.median(x[sel]))
+            med.append(np.median(y[sel]))
+            lo.append(np.percentile(y[sel], 10))
+            hi.append(np.percentile(y[sel], 90))
+    return np.array(xc), np.array(med), np.array(lo), np.array(hi)
+
+
+def snap_points(recs, xkey, max_d_over_h=0.75):
+    xs, ys = [], []
+    for r in recs:
+        sn = r.get("snap")
+        if not sn:
+            continue
+        x = np.array([np.nan if v is None else v for v in sn[xkey]], float)
+        y = np.array([np.nan if v is None else v for v in sn["rate"]], float)
+        dh = np.array([np.nan if v is None else v for v in sn["D_over_H"]], float)
+        ok = np.isfinite(x) & np.isfinite(y) & (dh <= max_d_over_h)
+        xs.append(x[ok])
+        ys.append(y[ok])
+    return (np.concatenate(xs), np.concatenate(ys)) if xs else (np.zeros(0), np.zeros(0))
+
+
+def fig_rate_vs(e_recs_by_C: dict, xkey: str, xlabel: str, title: str, logx=False):
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    drawn = False
+    for k, (C, recs) in enumerate(sorted(e_recs_by_C.items())):
+        x, y = snap_points(recs, xkey)
+        b = _binned(x, y)
+        if b is None:
+            continue
+        c = COLOURS[k % 6]
+        ax.plot(x, y, ".", color=c, ms=2, alpha=0.3)
+        ax.fill_between(b[0], b[2], b[3], color=c, alpha=0.25, lw=0)
+        ax.plot(b[0], b[1], "o-", color=c, ms=3, lw=1.4, label=f"C/d = {C:g} N/m: binned median, 10-90 %")
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    if logx:
+        ax.set_xscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("erosion rate [kg m$^{-2}$ s$^{-1}$]")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig
+
+
+def collapse_score(recs, xkey) -> tuple[float, int]:
+    """eta^2 of log10(rate) explained by COLLAPSE_BINS quantile bins of log10(loading), pooled over every
+    cohesion and dP: 1 when one curve of the loading holds every run, 0 when the loading says nothing."""
+    x, y = snap_points(recs, xkey)
+    ok = (x > 0) & (y > 0)
+    x, y = np.log10(x[ok]), np.log10(y[ok])
+    if x.size < 2 * COLLAPSE_BINS:
+        return float("nan"), int(x.size)
+    edges = np.unique(np.quantile(x, np.linspace(0, 1, COLLAPSE_BINS + 1)))
+    k = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, max(0, edges.size - 2))
+    within = sum(float(np.sum((y[k == b] - y[k == b].mean()) ** 2)) for b in np.unique(k))
+    total = float(np.sum((y - y.mean()) ** 2))
+    return (1.0 - within / total if total > 0 else float("nan")), int(x.size)
+
+
+# ----------------------------------------------------------------------------- sections
+
+def findings_rows(found) -> list:
+    return [[f"({fd.key}) {fd.statement}", fd.ci.text(), fd.criterion.text(), verdict_cell(fd), fd.details]
+            for fd in found]
+
+
+def quantity_rows(e: ensemble.Ensemble) -> list:
+    rows = []
+    for key, label, unit in ensemble.QUANTITIES:
+        for C in e.cohesions:
+            d = e.quantity(key, C)
+            extra = ""
+            if key in ensemble.LEVELS:
+                km = f"{_f(d['km_median'])} [{_f(d['km_lo'])}, {_f(d['km_hi'])}]"
+                extra = (f"censored (t > {_f(d['bound_T'])} s): {d['censored']} of {d['n']}; KM median {km}"
+                         if d["censored"] else f"KM median {km}")
+            rows.append([f"{label} [{unit}]", f"{C:g}", d["n"], _f(d["mean"]), _f(d["sd"], ".2g"),
+                         f"[{_f(d['lo'])}, {_f(d['hi'])}]", extra])
+    return rows
+
+
+def resolution_rows(e: ensemble.Ensemble) -> list:
+    rows = []
+    for C in e.cohesions:
+        rs = [e.get(s, C) for s in e.seeds if e.get(s, C)]
+        ma = [r.get("max_mach") for r in rs if r.get("max_mach") is not None]
+        re_ = [r.get("max_reynolds") for r in rs if r.get("max_reynolds") is not None]
+        div = [r for r in rs if r.get("status") == "diverged"]
+        rows.append([f"{C:g}", len(rs), _f(np.mean(ma)) if ma else "–", _f(max(ma)) if ma else "–",
+                     _f(np.mean(re_)) if re_ else "–", _f(max(re_)) if re_ else "–",
+                     f"{len(div)}" + ("" if not div else " (" + "; ".join(
+                         f"s{r['seed']}: t = {_f(r['t_end'])} s, tau = {_f(r.get('tau_end_mass'))} Pa, "
+                         f"Ma = {_f(r.get('mach_end'))}" for r in div) + ")")])
+    return rows
+
+
+def study_section(name, st, runs, boot) -> tuple[list, list]:
+    head = ["level", "runs"] + [f"({k})" for k in ("a", "a'", "b", "c", "d", "e")]
+    rows = []
+    for lv in st["levels"]:
+        recs = [runs[t] for t in lv["tags"]]
+        found = ens(recs, boot).findings()
+        rows.append([lv["label"], len(recs)] + [f"{fd.verdict}: {fd.ci.text()}" for fd in found])
+    return head, rows
+
+
+def grid_section(g, runs, boot) -> tuple[list, list, dict]:
+    """Paired relative changes between the grid levels (the finest against the default), per seed and
+    cohesion: t(0.25) (pairs where both reach it), k_d (both fitted), and the hole diameter history
+    (mean |D_fine - D_base| / H over the common snapshot times)."""
+    levels = g["levels"]
+    base, fine = levels[0], levels[-1]
+    rb = {(runs[t]["seed"], runs[t]["C"]): runs[t] for t in base["tags"]}
+    rf = {(runs[t]["seed"], runs[t]["C"]): runs[t] for t in fine["tags"]}
+    keys = sorted(set(rb) & set(rf))
+    d_t25, d_kd, d_D = [], [], []
+    for k in keys:
+        a, b = rb[k], rf[k]
+        if not a["t25"]["censored"] and not b["t25"]["censored"]:
+            d_t25.append(b["t25"]["value"] / a["t25"]["value"] - 1.0)
+        if a.get("k_d") and b.get("k_d"):
+            d_kd.append(b["k_d"] / a["k_d"] - 1.0)
+        if a.get("snap") and b.get("snap"):
+            ta, tb = np.array(a["snap"]["t"], float), np.array(b["snap"]["t"], float)
+            Da = np.array([np.nan if v is None else v for v in a["snap"]["D_over_H"]], float)
+            Db = np.array([np.nan if v is None else v for v in b["snap"]["D_over_H"]], float)
+            tc = ta[(ta >= tb.min()) & (ta <= tb.max())] if tb.size else np.zeros(0)
+            if tc.size:
+                diff = np.abs(np.interp(tc, tb, Db) - np.interp(tc, ta, Da))
+                if np.isfinite(diff).any():
+                    d_D.append(float(np.nanmean(diff)))
+    r = int(boot.get("resamples", 4000)), float(boot.get("level", 0.95)), int(boot.get("seed", 0))
+    out = {"t25": stats.describe(d_t25, *r), "k_d": stats.describe(d_kd, *r), "D": stats.describe(d_D, *r)}
+    head = ["quantity", f"pairs ({base['label']} -> {fine['label']})", "mean ± sd [95 % CI]"]
+    rows = [["relative change of t(Me/M0 = 0.25)", out["t25"]["n"], _ci(out["t25"])],
+            ["relative change of k_d", out["k_d"]["n"], _ci(out["k_d"])],
+            ["mean |D_fine - D_base| / H over the common snapshots", out["D"]["n"], _ci(out["D"])]]
+    for lv in levels:
+        recs = [runs[t] for t in lv["tags"]]
+        ma = [x["max_mach"] for x in recs if x.get("max_mach") is not None]
+        rows.append([f"max lattice Mach, {lv['label']}", len(recs), _f(max(ma)) if ma else "–"])
+    return head, rows, out
+
+
+def regime_section(rg, runs, boot) -> tuple[list, list, list]:
+    recs = [runs[t] for t in rg["tags"]]
+    e_all = {}
+    for r in recs:
+        e_all.setdefault((r["dP"], r["C"]), []).append(r)
+    rr = int(boot.get("resamples", 4000)), float(boot.get("level", 0.95)), int(boot.get("seed", 0))
+    rows = []
+    for (dP, C), rs in sorted(e_all.items()):
+        onset = [1.0 if (x.get("final_fraction") or 0) >= ONSET_FRACTION else 0.0 for x in rs]
+        po = stats.bootstrap_mean(onset, *rr)
+        kd = stats.describe([x.get("k_d") for x in rs], *rr)
+        tc = stats.describe([x.get("tau_c") for x in rs], *rr)
+        div = sum(1 for x in rs if x.get("status") == "diverged")
+        rows.append([f"{dP:g}", f"{C:g}", len(rs), po.text(".2f"), _ci(kd), _ci(tc), div])
+    coll = []
+    for key, label in (("tau", "tau = R dP / L (eq. 10)"), ("tau_over_cohesion", "tau t / (C/d): shear force on a grain over its bond strength"),
+                       ("drag_over_bond", "mean hydrodynamic force per grain over its bond strength C = (C/d) d")):
+        sc, n = collapse_score(recs, key)
+        coll.append([label, n, _f(sc, ".3f")])
+    return rows, coll, recs
+
+
+def machine() -> str:
+    cpu = ""
+    try:
+        for ln in Path("/proc/cpuinfo").read_text().splitlines():
+            if ln.startswith("model name"):
+                cpu = ln.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{platform.node()}: {cpu or platform.processor()}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+# ----------------------------------------------------------------------------- main
+
+def build(work: Path, cfg: dict):
+    camp = campaign_mod.Campaign(cfg)
+    runs = load(work, camp.runs)
+    boot = cfg.get("bootstrap") or {}
+    main_recs = [runs[t] for t in camp.groups["main"]]
+    e = ens(main_recs, boot)
+    found = e.findings()
+    pngs, figs = {}, []
+
+    def add(name, fig, caption):
+        if fig is not None:
+            pngs[name] = hfig.png_bytes(fig)
+            plt.close(fig)
+            figs.append({"file": name, "caption": caption})
+
+    n_seeds = len(e.seeds)
+    add("band_eroded_fraction.png", fig_band(e, "fraction", "eroded fraction Me / M0 [-]",
+                                             "Fig. 5 analogue on the ensemble: Me/M0(t)"),
+        f"Eroded fraction Me/M0 against time per cohesion: median (line) and 10-90 % band over the {n_seeds} "
+        "samples (paired: the same packings for every cohesion).")
+    add("band_rate_time.png", fig_band(e, "rate", "erosion rate (1/A) dMe/dt [kg m$^{-2}$ s$^{-1}$]",
+                                       "Fig. 6 analogue on the ensemble: rate against t"),
+        "Erosion rate per unit pipe area against time: median and 10-90 % band over the samples.")
+    byC = {C: [e.get(s, C) for s in e.seeds if e.get(s, C)] for C in e.cohesions}
+    add("band_rate_tau.png", fig_rate_vs(byC, "tau", "wall shear stress tau = R dP / L [Pa]",
+                                         "Fig. 7 analogue on the ensemble: rate against tau (D/H <= 0.75)"),
+        "Erosion rate against the wall shear stress tau (eq. 10) at the snapshots of every sample while "
+        "D/H <= 0.75 (dots), with the median and 10-90 % band in quantile bins of tau per cohesion.")
+
+    # runtime and machine
+    walls = [r["wall_time_s"] or 0.0 for r in runs.values()]
+    ms = [r["ms_per_step"] for r in runs.values() if r.get("ms_per_step")]
+    times_file = work / "campaign_times.json"
+    elapsed = None
+    if times_file.is_file():
+        try:
+            elapsed = _dt.datetime.now().timestamp() - float(json.loads(times_file.read_text())["start"])
+        except (ValueError, KeyError):
+            elapsed = None
+    cores = cfg.get("cores")
+    verdicts = ", ".join(f"({fd.key}) {fd.verdict}" for fd in found)
+    top = [("h2", "Verdict on the ensemble"),
+           ("p", f"Mode `{cfg.get('mode')}`: {n_seeds} samples (seeds {', '.join(map(str, e.seeds))}) x "
+                 f"{len(e.cohesions)} cohesions C/d = {', '.join(f'{c:g}' for c in e.cohesions)} N/m at dP = "
+                 f"{_f(cfg['dP'])} Pa, T = {_f(cfg['T'])} s per run; statistic [95 % bootstrap interval over the "
+                 f"samples, {boot.get('resamples', 4000)} resamples, seed {boot.get('seed', 0)}]. "
+                 "Reproduced: the whole interval meets the criterion; not reproduced: none of it; undecided: "
+                 "the interval straddles the criterion's limit. " + verdicts + "."),
+           ("table", ["finding (paper section 3)", "statistic [95 % CI]", "criterion", "verdict", "numbers"],
+            findings_rows(found))]
+    if camp.grid:
+        gh, grow, gout = grid_section(camp.grid, runs, boot)
+        num = (f"Numerical uncertainty (grid convergence, {camp.grid['levels'][0]['label']} -> "
+               f"{camp.grid['levels'][-1]['label']}): relative change of t(0.25) {_ci(gout['t25'])}, of k_d "
+               f"{_ci(gout['k_d'])}.")
+    else:
+        num = ("Numerical uncertainty: the grid convergence study (h = d/10 against d/14) runs in the full mode "
+               "only (ci/report --full); not measured in this mode.")
+    sd_t25 = [e.quantity("t25", C) for C in e.cohesions]
+    spread = "; ".join(f"C/d = {C:g}: sd/mean of t(0.25) = {_f(d['sd'] / d['mean'] if d['mean'] else float('nan'), '.2f')}"
+                       for C, d in zip(e.cohesions, sd_t25) if d["censored"] == 0)
+    top += [("p", num + (f" Sample-to-sample spread: {spread}." if spread else "")),
+            ("p", f"Runtime: {len(runs)} runs, {sum(walls) / 60:.1f} min of run wall time in total"
+                  + (f", campaign elapsed {elapsed / 60:.1f} min" if elapsed else "")
+                  + (f" on {cores} core(s)" if cores else "")
+                  + (f"; {np.mean(ms):.2f} ms per LB step on average (one thread per run)" if ms else "")
+                  + f". Machine: {machine()}.")]
+
+    blocks = top + [("h2", "Quantities per cohesion (main ensemble)"),
+                    ("p", "n samples, mean, standard deviation and the 95 % bootstrap interval of the mean. A "
+                          "time to a level that a run does not reach within its T is censored (t > T): it "
+                          "enters the mean at T (the mean is then a lower bound) and the Kaplan-Meier median "
+                          "(inf: more than half the samples beyond T)."),
+                    ("table", ["quantity", "C/d [N/m]", "n", "mean", "sd", "95 % CI of the mean", "censoring"],
+                     quantity_rows(e)),
+                    ("h2", "Resolution: lattice Mach and Reynolds numbers in the widening hole"),
+                    ("p", "Ma = u_max / c_s (lattice speed of sound c_s = (h/dt)/sqrt(3)), the largest over the "
+                          "run; Re = u_max D / nu with the hole diameter D at the particle snapshots. A run the "
+                          "solver stops as diverged is listed with its time, tau (from the eroded mass) and Ma "
+                          "at the end: it has left the resolved regime."),
+                    ("table", ["C/d [N/m]", "runs", "mean max Ma", "max Ma", "mean max Re", "max Re", "diverged"],
+                     resolution_rows(e))]
+    if camp.studies:
+        blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
+                   ("p", "Each study varies one choice on its seeds x cohesions; every other setting is the "
+                         "default configuration (scene.toml). Each cell: the verdict of the finding and its "
+                         "statistic [95 % CI] on that level's ensemble.")]
+        for name, st in camp.studies.items():
+            head, rows = study_section(name, st, runs, boot)
+            blocks += [("p", f"Study `{name}`: {st['choice']}."), ("table", head, rows)]
+    if camp.grid:
+        blocks += [("h2", "Grid convergence"), ("p", grid_section.__doc__.strip().replace("\n   ", "")),
+                   ("table", gh, grow)]
+    if camp.regime:
+        rows, coll, rrecs = regime_section(camp.regime, runs, boot)
+        blocks += [("h2", "Regime map over dP x cohesion (the paper's open question)"),
+                   ("p", f"P(onset): share of samples whose final Me/M0 reaches {ONSET_FRACTION:g}, with its "
+                         "bootstrap interval; k_d and tau_c of the eq. 9 fits: mean ± sd [95 % CI]."),
+                   ("table", ["dP [Pa]", "C/d [N/m]", "runs", "P(onset) [95 % CI]", "k_d [s/m]", "tau_c [Pa]",
+                              "diverged"], rows),
+                   ("p", "Is tau the only fluid parameter? The collapse score is the share of the variance of "
+                         "log10(rate), over every snapshot of every regime run (all dP and cohesions), that "
+                         f"{COLLAPSE_BINS} quantile bins of log10(loading) explain: 1 when one curve of the "
+                         "loading holds every run, 0 when it explains nothing. The loading with the highest "
+                         "score collapses the cohesions and pressure drops best."),
+                   ("table", ["candidate loading", "points", "collapse score"], coll)]
+        byCr = {}
+        for r in rrecs:
+            byCr.setdefault(r["C"], []).append(r)
+        add("regime_rate_tau.png", fig_rate_vs(byCr, "tau", "tau [Pa]", "Regime runs: rate against tau", logx=True),
+            "Regime map runs (every dP): erosion rate against tau per cohesion.")
+        add("regime_rate_drag.png", fig_rate_vs(byCr, "drag_over_bond",
+                                                "mean hydrodynamic force per grain / bond strength [-]",
+                                                "Regime runs: rate against drag over bond strength", logx=True),
+            "Regime map runs: erosion rate against the mean hydrodynamic force per grain over its bond strength.")
+    blocks += [("h2", "Performance"),
+               ("table", ["run", "status", "resumed", "wall time [s]", "LB steps", "ms per LB step"],
+                [[t, r["status"], "yes" if r.get("resumed") else "no", _f(r.get("wall_time_s"), ".4g"),
+                  r.get("steps"), _f(r.get("ms_per_step"))] for t, r in sorted(runs.items())]),
+               ("h2", "Method"),
+               ("p", "Each run is one `lbde run --threads 1` of validation/het/scene.toml on the drilled "
+                     "packing of its seed (pack.py, run_het.py); the campaign is a Snakemake workflow "
+                     "(validation/het/workflow). The per-run measurements are those of the single-sample "
+                     "report (analysis/pipeline.py: Me/M0, the rate per unit pipe area from a local "
+                     "least-squares slope, the hole diameter from the solid-fraction profile, tau by eq. 10, "
+                     "the GSL fit of eq. 9). The ensemble statistics and verdicts are in analysis/stats.py "
+                     "and analysis/ensemble.py; the criteria in analysis/findings.py and "
+                     "analysis/ensemble.py, next to the paper's statements."),
+               ("h2", "Figures")]
+    blocks += [("fig", f["file"], f["caption"]) for f in figs]
+
+    thresholds = [fd.threshold() for fd in found]
+    params = {"mode": cfg.get("mode"), "seeds": e.seeds, "cohesions_over_d": e.cohesions, "dP": cfg["dP"],
+              "T": cfg["T"], "bootstrap": boot, "runs": len(runs),
+              "findings_limits": {"FINAL_MIN": findings.FINAL_MIN, "LEVEL_OFF_MAX": findings.LEVEL_OFF_MAX,
+                                  "GROWTH_MIN": findings.GROWTH_MIN, "R2_MIN": findings.R2_MIN,
+                                  "SPREAD_MAX": findings.SPREAD_MAX, "SHARE_MIN": ensemble.SHARE_MIN}}
+    variants = [{"name": "main ensemble (N = seed, error = nan)",
+                 "rows": [{"N": int(r["seed"]), "error": float("nan"), "observed_order": None,
+                           "steps": int(r.get("steps") or 0), "wall_time_s": float(r.get("wall_time_s") or 0.0),
+                           "mlups": 0.0, **{k: (v if not isinstance(v, dict) else v.get("value"))
+                                            for k, v in r.items() if k not in ("series", "snap")}}
+                          for r in main_recs]}]
+    result = hreport.make_result(CASE, TITLE, single.REFERENCE, params, variants, thresholds, figs,
+                                 str(cfg.get("mode")), kind="validation")
+    result["findings"] = [{"key": fd.key, "verdict": fd.verdict, "value": fd.ci.value, "lo": fd.ci.lo,
+                           "hi": fd.ci.hi, "criterion": fd.criterion.text()} for fd in found]
+    return result, pngs, blocks, found
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--work", type=Path, required=True)
+    ap.add_argument("--config-json", required=True)
+    ap.add_argument("--reports", type=Path, required=True)
+    a = ap.parse_args(argv)
+    cfg = json.loads(a.config_json)
+    result, pngs, blocks, found = build(a.work, cfg)
+    folder = single.write(result, pngs, blocks, a.reports)
+    for fd in found:
+        print(f"[het] ({fd.key}) {fd.verdict.upper():15s} {fd.ci.text()} (criterion {fd.criterion.text()})")
+    print(f"[het] verdict {result['verdict'].upper()} -> {folder / 'report.html'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,292 @@
+#!/usr/bin/python3
+"""The HET campaign: its runs from a configuration (config/*.yaml), and the jobs Snakemake calls.
+
+A campaign is a set of runs, each one `lbde run --threads 1` of validation/het/scene.toml on the
+drilled sample of one seed, identified by its tag
+    s<seed>_C<C/d>_dP<dP>_T<T>_<variant>
+where <variant> names a list of `--set` overrides on top of scene.toml (the default configuration).
+Groups of runs (configuration keys):
+    main      seeds x cohesions at dP, variant `base`: the ensemble on which the findings are judged;
+    studies   one choice the paper leaves open, varied one at a time: each level a variant, run on
+              the study's seeds x cohesions (a level equal to `base` shares the main runs);
+    grid      the same seeds at a finer lattice (grid convergence);
+    regime    seeds x cohesions x several dP (the regime map of the paper's open question).
+Every cohesion of a seed runs on the same packing (paired samples).
+
+Subcommands (called by the Snakefile, also usable by hand):
+    sample   --seed S --out DIR            pack and drill the sample of one seed
+    run      --spec JSON --out DIR         one HET run; resumes from DIR/checkpoint.bin if a previous
+                                           attempt was killed or interrupted
+    progress --work DIR --config FILE...   runs done / total, the running ones and an ETA
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+HET = HERE.parent
+sys.path.insert(0, str(HET))
+import run_het  # noqa: E402
+
+SCENE = HET / "scene.toml"
+H_DEFAULT = 5.0e-5       # scene.toml domain.h (cost estimates only)
+LAMBDA = 1.1             # scene.toml collision.lambda (cost estimates only)
+NU = 1.0e-6              # scene.toml fluid.nu (cost estimates only)
+# LB steps of an `lbde run` exit 3 with summary status "diverged": kept as a result (a point of a study).
+DIVERGED_EXIT = 3
+
+
+def fmt(v: float) -> str:
+    return format(float(v), "g")
+
+
+def run_tag(seed: int, C: float, dP: float, T: float, variant: str) -> str:
+    return f"s{int(seed)}_C{fmt(C)}_dP{fmt(dP)}_T{fmt(T)}_{variant}"
+
+
+class Campaign:
+    """The runs of a configuration (a dict as Snakemake's `config`)."""
+
+    def __init__(self, cfg: dict):
+        self.cfg = cfg
+        self.variants = {k: list(v or []) for k, v in (cfg.get("variants") or {}).items()}
+        self.variants.setdefault("base", [])
+        self.runs: dict[str, dict] = {}
+        self.groups: dict[str, list[str]] = {}
+        seeds = [int(s) for s in cfg["seeds"]]
+        cohesions = [float(c) for c in cfg["cohesions"]]
+        dP, T = float(cfg["dP"]), float(cfg["T"])
+        fields_seeds = set(seeds[: int(cfg.get("fields_seeds", 0))])
+        self.groups["main"] = [self.add(s, C, dP, T, "base", fields=s in fields_seeds)
+                               for s in seeds for C in cohesions]
+        self.studies = {}
+        for name, st in (cfg.get("studies") or {}).items():
+            s_seeds = [int(s) for s in st.get("seeds", seeds)]
+            s_coh = [float(c) for c in st.get("cohesions", cohesions)]
+            s_T = float(st.get("T", T))
+            levels = []
+            for lv in st["levels"]:
+                tags = [self.add(s, C, dP, s_T, lv["variant"]) for s in s_seeds for C in s_coh]
+                levels.append({"label": str(lv["label"]), "variant": lv["variant"], "tags": tags,
+                               "default": lv["variant"] == "base"})
+            self.studies[name] = {"choice": st.get("choice", name), "key": st.get("key", ""),
+                                  "levels": levels}
+        self.grid = None
+        if cfg.get("grid"):
+            g = cfg["grid"]
+            g_seeds = [int(s) for s in g.get("seeds", seeds)]
+            g_coh = [float(c) for c in g.get("cohesions", cohesions)]
+            g_T = float(g.get("T", T))
+            self.grid = {"levels": []}
+            for lv in g["levels"]:
+                tags = [self.add(s, C, dP, g_T, lv["variant"]) for s in g_seeds for C in g_coh]
+                self.grid["levels"].append({"label": str(lv["label"]), "variant": lv["variant"],
+                                            "d_over_h": float(lv["d_over_h"]), "tags": tags})
+        self.regime = None
+        if cfg.get("regime"):
+            r = cfg["regime"]
+            r_seeds = [int(s) for s in r.get("seeds", seeds)]
+            r_coh = [float(c) for c in r.get("cohesions", cohesions)]
+            r_T = float(r.get("T", T))
+            self.regime = {"dP": [float(x) for x in r["dP"]],
+                           "tags": [self.add(s, C, float(p), r_T, "base") for s in r_seeds for C in r_coh
+                                    for p in r["dP"]]}
+
+    def add(self, seed, C, dP, T, variant, fields=False) -> str:
+        if variant not in self.variants:
+            raise ValueError(f"campaign: variant {variant!r} is not defined under `variants`")
+        tag = run_tag(seed, C, dP, T, variant)
+        spec = self.runs.get(tag)
+        if spec is None:
+            spec = {"tag": tag, "seed": int(seed), "C": float(C), "dP": float(dP), "T": float(T),
+                    "variant": variant, "sets": self.variants[variant], "fields": bool(fields),
+                    "extra_sets": list(self.cfg.get("extra_sets") or []),
+                    "checkpoint_minutes": float(self.cfg.get("checkpoint_minutes", 0.0))}
+            self.runs[tag] = spec
+        spec["fields"] = spec["fields"] or bool(fields)
+        return tag
+
+    def lb_steps(self, tag: str) -> int:
+        """LB steps of a run (cost estimate: dt = (lambda - 1/2) h^2 / (3 nu), paper 2.2)."""
+        spec = self.runs[tag]
+        h = H_DEFAULT
+        for s in spec["sets"]:
+            if s.startswith("domain.h="):
+                h = float(s.split("=", 1)[1])
+        return int(math.ceil(spec["T"] / ((LAMBDA - 0.5) * h * h / (3.0 * NU))))
+
+    def runtime_minutes(self, tag: str) -> int:
+        """Wall-time request of one run on a cluster: the configured cost per LB step, x 3 margin."""
+        ms = float(self.cfg.get("ms_per_step", 4.0)) * (H_DEFAULT / self.h_of(tag)) ** 2
+        return int(math.ceil(3.0 * self.lb_steps(tag) * ms / 1000.0 / 60.0)) + 10
+
+    def h_of(self, tag: str) -> float:
+        for s in self.runs[tag]["sets"]:
+            if s.startswith("domain.h="):
+                return float(s.split("=", 1)[1])
+        return H_DEFAULT
+
+
+# ----------------------------------------------------------------------------- jobs
+
+def geometry(cfg_geom: dict) -> tuple[float, float]:
+    return float(cfg_geom.get("l", run_het.L_BOX)), float(cfg_geom.get("H", run_het.L_BOX / 3.0))
+
+
+def job_sample(lbde: str, seed: int, out: Path, l: float, H: float) -> None:
+    out = out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    sample = run_het.prepare_sample(lbde, out, l, H, seed=seed)
+    sample["seed"] = seed
+    sample["particles_csv"] = str(out / "particles.csv")
+    tmp = out / "sample.json.tmp"
+    tmp.write_text(json.dumps(sample, indent=2))
+    tmp.rename(out / "sample.json")
+
+
+def run_sets(spec: dict, sample: dict) -> list:
+    C, dP, l = spec["C"], spec["dP"], sample["l"]
+    sets = [f"dem.particles_csv={sample['particles_csv']}", f"dem.cn_over_d={-C!r}", f"dem.cs_over_d={C!r}",
+            f"boundary.left.pressure={dP!r}", f"fluid.pressure={dP!r}",
+            f"fluid.pressure_gradient=[{-dP / l!r}, 0.0]", f"run.time={spec['T']!r}",
+            *run_het.geometry_sets(sample), "output.vtk=false"]
+    if not spec.get("fields"):
+        sets.append("output.fields_csv=false")
+    if spec.get("checkpoint_minutes"):
+        sets.append(f"output.checkpoint_minutes={spec['checkpoint_minutes']!r}")
+    return sets + list(spec.get("extra_sets") or []) + list(spec["sets"])
+
+
+def status_of(out: Path) -> str | None:
+    return run_het.run_status(out)
+
+
+def job_run(lbde: str, spec: dict, sample_json: Path, out: Path) -> int:
+    """One HET run, single-threaded; resumes from a checkpoint left by a killed/interrupted attempt.
+    Writes het_meta.json (the job's output) last, so that its presence means a finished run."""
+    out = out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    sample = json.loads(Path(sample_json).read_text())
+    sets = run_sets(spec, sample)
+    cmd = [lbde, "run", str(SCENE), "--out", str(out), "--quiet", "--threads", "1"]
+    for s in sets:
+        cmd += ["--set", s]
+    resumed = (out / "checkpoint.bin").is_file() and status_of(out) in ("interrupted", "running")
+    if resumed:
+        cmd.append("--resume")
+        print(f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}", flush=True)
+    env = dict(os.environ, OMP_NUM_THREADS="1")  # with --threads 1: one core per run
+    t0 = time.time()
+    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as proc:
+        while True:
+            try:
+                proc.wait(timeout=run_het.PROGRESS_EVERY)
+                break
+            except subprocess.TimeoutExpired:
+                run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
+        _, stderr = proc.communicate()
+    status = status_of(out)
+    if proc.returncode != 0 and not (proc.returncode == DIVERGED_EXIT and status == "diverged"):
+        print(f"[het {spec['tag']}] lbde failed ({proc.returncode}): {stderr.strip()[-2000:]}", file=sys.stderr)
+        return proc.returncode or 1
+    summary = json.loads((out / "summary.json").read_text())
+    meta = {k: v for k, v in sample.items() if k != "packing"}
+    meta["packing"] = sample.get("packing")
+    meta.update({"cohesion_over_d": spec["C"], "dP": spec["dP"], "T": spec["T"], "tag": spec["tag"],
+                 "seed": spec["seed"], "variant": spec["variant"], "sets": spec["sets"],
+                 "status": status, "wall_time_s": float(summary.get("wall_time_s", time.time() - t0)),
+                 "resumed": bool(resumed)})
+    sc = summary.get("scene", {})
+    meta["radius_factor"] = sc.get("coupling", {}).get("radius_factor")
+    meta["h"] = sc.get("domain", {}).get("h")
+    meta["local_damping"] = sc.get("dem", {}).get("local_damping", 0.0)
+    tmp = out / "het_meta.json.tmp"
+    tmp.write_text(json.dumps(meta, indent=2))
+    tmp.rename(out / "het_meta.json")
+    if status == "diverged":
+        print(f"[het {spec['tag']}] diverged (kept as a result): {stderr.strip().splitlines()[-1][:300]}",
+              flush=True)
+    return 0
+
+
+# ----------------------------------------------------------------------------- progress
+
+def load_config(files) -> dict:
+    import yaml
+    cfg: dict = {}
+    for f in files:
+        cfg.update(yaml.safe_load(Path(f).read_text()) or {})
+    return cfg
+
+
+def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
+    """One line: runs done / total, running, and an ETA from the LB steps left at the measured cost
+    per step (finished runs of this campaign, else the running ones, else the configured estimate)."""
+    done = running = 0
+    left_steps = 0.0
+    spent_steps, spent_wall = 0.0, 0.0
+    for tag in camp.runs:
+        out = work / "runs" / tag
+        total = camp.lb_steps(tag) * (H_DEFAULT / camp.h_of(tag)) ** 2  # cost ~ nodes x steps
+        if (out / "het_meta.json").is_file():
+            done += 1
+            try:
+                s = json.loads((out / "summary.json").read_text())
+                if s.get("steps") and s.get("wall_time_s"):
+                    spent_steps += float(s["steps"]) * (H_DEFAULT / camp.h_of(tag)) ** 2
+                    spent_wall += float(s["wall_time_s"])
+            except (OSError, ValueError):
+                pass
+            continue
+        row = run_het.last_row(out / "timeseries.csv")
+        if row is not None:
+            running += 1
+            frac = min(1.0, float(row["time"]) / camp.runs[tag]["T"])
+            left_steps += (1.0 - frac) * total
+        else:
+            left_steps += total
+    cores = max(1, int(camp.cfg.get("cores", 1)))
+    ms = (1000.0 * spent_wall / spent_steps) if spent_steps > 0 else float(camp.cfg.get("ms_per_step", 4.0))
+    eta = left_steps * ms / 1000.0 / cores
+    n = len(camp.runs)
+    el = f", elapsed {elapsed / 60:.1f} min" if elapsed is not None else ""
+    return (f"[het campaign] runs done {done}/{n} ({100.0 * done / max(1, n):.0f} %), running {running}{el}, "
+            f"ETA {eta / 60:.1f} min ({ms:.2g} ms per LB step on {cores} core(s))")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    a1 = sub.add_parser("sample")
+    a1.add_argument("--lbde", required=True)
+    a1.add_argument("--seed", type=int, required=True)
+    a1.add_argument("--l", type=float, default=run_het.L_BOX)
+    a1.add_argument("--H", type=float, default=run_het.L_BOX / 3.0)
+    a1.add_argument("--out", type=Path, required=True)
+    a2 = sub.add_parser("run")
+    a2.add_argument("--lbde", required=True)
+    a2.add_argument("--spec", required=True, help="the run's JSON spec (Campaign.runs[tag])")
+    a2.add_argument("--sample", type=Path, required=True)
+    a2.add_argument("--out", type=Path, required=True)
+    a3 = sub.add_parser("progress")
+    a3.add_argument("--work", type=Path, required=True)
+    a3.add_argument("--config", nargs="+", required=True)
+    a = ap.parse_args(argv)
+    if a.cmd == "sample":
+        job_sample(a.lbde, a.seed, a.out, a.l, a.H)
+        return 0
+    if a.cmd == "run":
+        return job_run(a.lbde, json.loads(a.spec), a.sample, a.out)
+    print(progress(Campaign(load_config(a.config)), a.work))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,18 @@
+# HET campaign, default mode (ci/report): the ensemble on which the paper's findings are judged.
+# Every cohesion of a seed runs on the same packing (paired samples). The default configuration of
+# each run is validation/het/scene.toml (its "choice" comments give the reasons).
+mode: default
+geometry: {l: 0.03, H: 0.01}            # m: the paper's l; H = l/3 (scene.toml)
+seeds: [2011, 2012, 2013, 2014]
+cohesions: [0.25, 1.01, 2.53]           # C/d, N/m (paper 2.4)
+dP: 0.2                                 # Pa (paper section 3)
+T: 40.0                                 # s simulated per run
+fields_seeds: 1                         # fields CSV (Fig. 4) for the first seed only
+checkpoint_minutes: 2.0                 # a killed run continues from its last checkpoint
+ms_per_step: 4.0                        # cost estimate of one LB step (ETA before the first run ends; Slurm time)
+bootstrap: {resamples: 4000, seed: 20110, level: 0.95}
+variants:
+  base: []
+# The studies, the grid convergence and the regime map are in full.yaml: at the measured cost of a
+# HET step they do not fit the default mode's budget (ci/report, 12 minutes on two cores).
+studies: {}

@@ -1,0 +1,60 @@
+# HET campaign, full mode (ci/report --full): ten seeds, the studies of the choices the paper leaves
+# open (one at a time), grid convergence and the regime map over dP x cohesion.
+mode: full
+geometry: {l: 0.03, H: 0.01}
+seeds: [2011, 2012, 2013, 2014, 2015, 2016, 2017, 2018, 2019, 2020]
+cohesions: [0.25, 1.01, 2.53]
+dP: 0.2
+T: 80.0
+fields_seeds: 1
+checkpoint_minutes: 5.0
+ms_per_step: 4.0
+bootstrap: {resamples: 4000, seed: 20110, level: 0.95}
+variants:
+  base: []                                      # scene.toml as it stands
+  damping0.2: ["dem.local_damping=0.2"]         # Cundall damping 0.2 also during the flow (YADE's default)
+  rf0.6: ["coupling.radius_factor=0.6"]
+  rf0.8: ["coupling.radius_factor=0.8"]
+  rf1.0: ["coupling.radius_factor=1.0"]
+  nowallbonds: ["dem.bond_walls=false"]
+  gap_paper: ["dem.bond_gap=\"paper\""]
+  safety0.4: ["dem.safety=0.4"]
+  h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
+studies:
+  damping:
+    choice: "Cundall local damping in the flow (dem.local_damping)"
+    levels:
+      - {label: "0 (default: the authors' practice, damped settling, undamped flow)", variant: base}
+      - {label: "0.2 (YADE's default, also in the flow)", variant: damping0.2}
+  radius_factor:
+    choice: "hydrodynamic radius factor (coupling.radius_factor)"
+    levels:
+      - {label: "0.6", variant: rf0.6}
+      - {label: "0.7 (default)", variant: base}
+      - {label: "0.8", variant: rf0.8}
+      - {label: "1.0", variant: rf1.0}
+  wall_bonds:
+    choice: "bonds between the sample and the walls (dem.bond_walls)"
+    levels:
+      - {label: "bonded to the walls (default)", variant: base}
+      - {label: "no wall bonds", variant: nowallbonds}
+  bond_gap:
+    choice: "bond gap rule (dem.bond_gap)"
+    levels:
+      - {label: "stress_free (default)", variant: base}
+      - {label: "paper", variant: gap_paper}
+  de_safety:
+    choice: "DE step safety factor (dem.safety)"
+    levels:
+      - {label: "0.8 (default)", variant: base}
+      - {label: "0.4", variant: safety0.4}
+grid:
+  seeds: [2011, 2012, 2013, 2014]
+  T: 20.0
+  levels:
+    - {label: "h = l/600 (d/10, default)", variant: base, d_over_h: 10.1}
+    - {label: "h = l/840 (d/14)", variant: h14, d_over_h: 14.2}
+regime:
+  seeds: [2011, 2012, 2013, 2014]
+  T: 40.0
+  dP: [0.1, 0.2, 0.4, 0.8]

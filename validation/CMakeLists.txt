@@ -1,11 +1,23 @@
-# Validation cases. The Hole Erosion Test runs at full scale in ci/report; ctest runs its smoke
-# chain (packing, drilling, bonded coupled run, removal accounting) under the label `validation`.
+# Validation cases. The Hole Erosion Test campaign (validation/het/workflow, Snakemake) runs at full
+# scale in ci/report; ctest runs it on its smoke configuration (every rule: packing, drilling, bonded
+# coupled runs, per-run analysis, the ensemble report; removal accounting checked) under the label
+# `validation`.
 add_test(NAME validation.het.smoke
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/het/case.py --lbde $<TARGET_FILE:lbde>
-          --reports ${CMAKE_BINARY_DIR}/reports --mode smoke --work ${CMAKE_CURRENT_BINARY_DIR}/work/het-smoke)
-set_tests_properties(validation.het.smoke PROPERTIES LABELS validation ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
+          --reports ${CMAKE_BINARY_DIR}/reports --mode smoke --work ${CMAKE_CURRENT_BINARY_DIR}/work/het-smoke
+          --cores 1)
+set_tests_properties(validation.het.smoke PROPERTIES LABELS validation ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1"
+  TIMEOUT 600)
 
-# The HET analysis chain (diameter, rate, GSL fits, Bonelli-Brivois synthetic series to 1e-6).
+# The workflow's cluster code path (the shipped Slurm profile with a local stand-in for sbatch and
+# sacct) and the resume of a killed run from its checkpoint.
+add_test(NAME validation.het.workflow
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests)
+set_tests_properties(validation.het.workflow PROPERTIES LABELS validation
+  ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1;LBDE=$<TARGET_FILE:lbde>" TIMEOUT 900)
+
+# The HET analysis chain (diameter, rate, GSL fits, Bonelli-Brivois synthetic series to 1e-6) and the
+# ensemble statistics (bootstrap intervals, censoring, verdicts).
 add_test(NAME validation.het.analysis.pytest
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/het/analysis/tests)
 set_tests_properties(validation.het.analysis.pytest PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)

@@ -33,18 +33,21 @@ sys.path.insert(0, str(WORKFLOW))
 import campaign  # noqa: E402
 
 CONFIGS = {"smoke": "smoke.yaml", "reduced": "default.yaml", "full": "full.yaml"}
+JOBS_GIVEN = True      # main(): --cores given on the command line
 PROGRESS_EVERY = 60.0  # s of wall time between campaign progress lines
 SNAKEMAKE = ["/usr/bin/python3", "-m", "snakemake"]
 
 
-def snakemake_cmd(lbde: str, work: Path, reports: Path, mode: str, cores: int, profile=None, extra=()) -> list:
+def snakemake_cmd(lbde: str, work: Path, reports: Path, mode: str, cores: int, profile=None, extra=(),
+                  jobs_given: bool = True) -> list:
     cfg = WORKFLOW / "config" / CONFIGS[mode]
     cmd = SNAKEMAKE + ["-s", str(WORKFLOW / "Snakefile"), "--directory", str(work), "--configfile", str(cfg),
                        "--config", f"lbde={Path(lbde).resolve()}", f"reports={reports.resolve()}",
                        f"cores={cores}", *extra,
-                       "--rerun-incomplete", "--keep-going", "--quiet", "rules"]
-    if profile:
-        cmd += ["--profile", str(profile)]
+                       "--rerun-incomplete", "--rerun-triggers", "mtime", "params", "input", "--keep-going",
+                       "--quiet", "rules"]
+    if profile:  # jobs at once: the profile's, unless --cores was given
+        cmd += ["--profile", str(profile)] + (["--jobs", str(cores)] if jobs_given else [])
     else:
         cmd += ["--cores", str(cores)]
     return cmd
@@ -62,7 +65,7 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
         cfg[k] = yaml.safe_load(v)
     cfg["cores"] = cores
     camp = campaign.Campaign(cfg)
-    cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra)
+    cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra, JOBS_GIVEN)
     print(f"[het campaign] mode {mode}: {len(camp.runs)} runs on {cores} core(s); " + " ".join(cmd), flush=True)
     with subprocess.Popen(cmd) as proc:
         while True:
@@ -131,13 +134,17 @@ def main():
     ap.add_argument("--reports", required=True, type=Path)
     ap.add_argument("--mode", choices=tuple(CONFIGS), default="reduced")
     ap.add_argument("--work", required=True, type=Path)
-    ap.add_argument("--cores", type=int, default=int(os.environ.get("LBDE_HET_CORES", os.cpu_count() or 1)),
-                    help="concurrent runs (each one `lbde run --threads 1`); default $LBDE_HET_CORES or the cores")
+    ap.add_argument("--cores", type=int, help="concurrent runs (each one `lbde run --threads 1`); default "
+                    "$LBDE_HET_CORES or the machine's cores; with --profile: jobs at once (default: the profile's)")
     ap.add_argument("--profile", type=Path, help="a Snakemake profile (e.g. workflow/profiles/slurm)")
     ap.add_argument("--config", nargs="*", default=[], help="further KEY=VALUE for snakemake --config")
     a = ap.parse_args()
     a.work = a.work.resolve()  # scene paths resolve against the scene's folder, so pass absolute ones
     a.reports = a.reports.resolve()
+    global JOBS_GIVEN
+    JOBS_GIVEN = a.cores is not None
+    if a.cores is None:
+        a.cores = int(os.environ.get("LBDE_HET_CORES", os.cpu_count() or 1))
     if a.mode == "smoke":
         sys.exit(1 if smoke(a.lbde, a.work, a.reports, a.cores, a.profile) else 0)
     extra = [*a.config] if a.config else []

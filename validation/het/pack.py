@@ -38,6 +38,19 @@ WALL_SPEED = 0.005       # m/s, top wall during step 4
 UNLOAD = 0.1             # of r_mean: the top wall's rise during step 5
 UNLOAD_TIME = 0.2        # s, duration of step 5
 HOLD_TIME = 0.05         # s, step 6
+PRESS_MAX_OVERLAP = 0.04  # of the smaller radius: beyond, a pressed packing is too dense for H (the solver
+                          # refuses initial overlaps above 5 %)
+PRESS_DROP = 0.01         # ... then this share of the disks, the highest, leaves the deposit, and it is pressed again
+PRESS_ATTEMPTS = 8
+
+
+def max_overlap(x, y, r, top: float) -> float:
+    """Largest overlap between two disks (of the smaller radius) or a disk and the bottom/top wall (of its radius)."""
+    d = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :]) - r[:, None] - r[None, :]
+    np.fill_diagonal(d, np.inf)
+    pair = float(np.max(-d / np.minimum(r[:, None], r[None, :])))
+    wall = float(np.max(np.maximum(r - y, y + r - top) / r))
+    return max(pair, wall, 0.0)
 
 
 def radii(n: int, r_mean: float, seed: int) -> np.ndarray:
@@ -129,13 +142,26 @@ def make_packing(lbde: str, L: float, H: float, r_mean: float, seed: int, work: 
     x, y, r = read_final(work / "deposit")
     # 4. top wall from above the highest disk down to H - UNLOAD r_mean
     h_low = H - UNLOAD * r_mean
-    y0 = float(np.max(y + r)) + 0.1 * rmax
-    if y0 > h_low:
+    dropped = 0
+    for attempt in range(PRESS_ATTEMPTS):
+        y0 = float(np.max(y + r)) + 0.1 * rmax
+        if y0 <= h_low:
+            break
         write_particles(work / "p1.csv", x, y, r)
         walls4 = walls + [((0.0, y0), (0.0, -1.0), (0.0, -WALL_SPEED))]
         (work / "press.toml").write_text(scene_text(L, max(y0, H), "p1.csv", GRAVITY, 0.0, (y0 - h_low) / WALL_SPEED, walls4))
         run(lbde, work / "press.toml", work / "press")
-        x, y, r = read_final(work / "press")
+        xp, yp, rp = read_final(work / "press")
+        if max_overlap(xp, yp, rp, h_low) <= PRESS_MAX_OVERLAP or attempt == PRESS_ATTEMPTS - 1:
+            x, y, r = xp, yp, rp
+            break
+        # the deposit is too tall for H: the press would compress it beyond the contact law's range;
+        # take the highest disks off the deposit and press again
+        k = max(1, int(round(PRESS_DROP * x.size)))
+        keep = np.argsort(y + r)[: x.size - k]
+        x, y, r = x[keep], y[keep], r[keep]
+        dropped += k
+    n = int(x.size)
     # 5. unloading: gravity off, the top wall rises slowly to H
     write_particles(work / "p2.csv", x, y, r)
     walls5 = walls + [((0.0, h_low), (0.0, -1.0), (0.0, (H - h_low) / UNLOAD_TIME))]
@@ -154,7 +180,7 @@ def make_packing(lbde: str, L: float, H: float, r_mean: float, seed: int, work: 
             "packing_fraction": phi, "coordination_number": coordination(x, y, r, 1e-3 * r_mean),
             "max_overlap_over_r": float(max(0.0, -np.min(np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
                                                     + np.eye(n) * 1e9 - r[:, None] - r[None, :]) / r_mean)),
-            "inside_box": bool(np.all(keep)),
+            "inside_box": bool(np.all(keep)), "dropped_before_press": int(dropped),
             "procedure": "jittered grid -> frictionless deposition under gravity -> top wall lowered to H - 0.1 r_mean -> unloaded to H without gravity -> hold"}
     write_particles(work / "packing.csv", x, y, r)
     (work / "pack.json").write_text(json.dumps(info, indent=2))

@@ -51,10 +51,20 @@ def run_tag(seed: int, C: float, dP: float, T: float, variant: str) -> str:
     return f"s{int(seed)}_C{fmt(C)}_dP{fmt(dP)}_T{fmt(T)}_{variant}"
 
 
+def _value(v):
+    """A --config value given as text (snakemake passes e.g. `grid=null`, `studies={}` as strings)."""
+    if isinstance(v, str) and v.strip()[:1] in ("[", "{", "n", "N", "~") and v.strip() in ("null", "None", "~") \
+            or isinstance(v, str) and v.strip()[:1] in ("[", "{"):
+        import yaml
+        return yaml.safe_load(v)
+    return v
+
+
 class Campaign:
     """The runs of a configuration (a dict as Snakemake's `config`)."""
 
     def __init__(self, cfg: dict):
+        cfg = {k: _value(v) for k, v in cfg.items()}
         self.cfg = cfg
         self.variants = {k: list(v or []) for k, v in (cfg.get("variants") or {}).items()}
         self.variants.setdefault("base", [])
@@ -107,8 +117,7 @@ class Campaign:
         if spec is None:
             spec = {"tag": tag, "seed": int(seed), "C": float(C), "dP": float(dP), "T": float(T),
                     "variant": variant, "sets": self.variants[variant], "fields": bool(fields),
-                    "extra_sets": list(self.cfg.get("extra_sets") or []),
-                    "checkpoint_minutes": float(self.cfg.get("checkpoint_minutes", 0.0))}
+                    "extra_sets": list(self.cfg.get("extra_sets") or [])}
             self.runs[tag] = spec
         spec["fields"] = spec["fields"] or bool(fields)
         return tag
@@ -151,7 +160,7 @@ def job_sample(lbde: str, seed: int, out: Path, l: float, H: float) -> None:
     tmp.rename(out / "sample.json")
 
 
-def run_sets(spec: dict, sample: dict) -> list:
+def run_sets(spec: dict, sample: dict, checkpoint_minutes: float = 0.0) -> list:
     C, dP, l = spec["C"], spec["dP"], sample["l"]
     sets = [f"dem.particles_csv={sample['particles_csv']}", f"dem.cn_over_d={-C!r}", f"dem.cs_over_d={C!r}",
             f"boundary.left.pressure={dP!r}", f"fluid.pressure={dP!r}",
@@ -159,8 +168,8 @@ def run_sets(spec: dict, sample: dict) -> list:
             *run_het.geometry_sets(sample), "output.vtk=false"]
     if not spec.get("fields"):
         sets.append("output.fields_csv=false")
-    if spec.get("checkpoint_minutes"):
-        sets.append(f"output.checkpoint_minutes={spec['checkpoint_minutes']!r}")
+    if checkpoint_minutes:  # not part of the spec: changing it neither reruns nor stops a resume
+        sets.append(f"output.checkpoint_minutes={float(checkpoint_minutes)!r}")
     return sets + list(spec.get("extra_sets") or []) + list(spec["sets"])
 
 
@@ -168,17 +177,18 @@ def status_of(out: Path) -> str | None:
     return run_het.run_status(out)
 
 
-def job_run(lbde: str, spec: dict, sample_json: Path, out: Path) -> int:
+def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minutes: float = 0.0) -> int:
     """One HET run, single-threaded; resumes from a checkpoint left by a killed/interrupted attempt.
     Writes het_meta.json (the job's output) last, so that its presence means a finished run."""
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
     sample = json.loads(Path(sample_json).read_text())
-    sets = run_sets(spec, sample)
+    sets = run_sets(spec, sample, checkpoint_minutes)
     cmd = [lbde, "run", str(SCENE), "--out", str(out), "--quiet", "--threads", "1"]
     for s in sets:
         cmd += ["--set", s]
-    resumed = (out / "checkpoint.bin").is_file() and status_of(out) in ("interrupted", "running")
+    # a checkpoint left by a killed (no summary, or status "running") or interrupted attempt
+    resumed = (out / "checkpoint.bin").is_file() and status_of(out) not in ("ok", "diverged")
     if resumed:
         cmd.append("--resume")
         print(f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}", flush=True)
@@ -275,6 +285,7 @@ def main(argv=None) -> int:
     a2.add_argument("--spec", required=True, help="the run's JSON spec (Campaign.runs[tag])")
     a2.add_argument("--sample", type=Path, required=True)
     a2.add_argument("--out", type=Path, required=True)
+    a2.add_argument("--checkpoint-minutes", type=float, default=0.0, help="wall minutes between checkpoints")
     a3 = sub.add_parser("progress")
     a3.add_argument("--work", type=Path, required=True)
     a3.add_argument("--config", nargs="+", required=True)
@@ -283,7 +294,7 @@ def main(argv=None) -> int:
         job_sample(a.lbde, a.seed, a.out, a.l, a.H)
         return 0
     if a.cmd == "run":
-        return job_run(a.lbde, json.loads(a.spec), a.sample, a.out)
+        return job_run(a.lbde, json.loads(a.spec), a.sample, a.out, a.checkpoint_minutes)
     print(progress(Campaign(load_config(a.config)), a.work))
     return 0
 

@@ -29,7 +29,8 @@ sys.path.insert(0, str(HERE / "workflow"))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
 import campaign as campaign_mod  # noqa: E402
 import report as single  # noqa: E402  (the harness-style rendering of the HET report)
-from analysis import ensemble, findings, stats  # noqa: E402
+from analysis import ensemble, findings, rundata, stats  # noqa: E402
+from analysis.pipeline import analyse_run  # noqa: E402
 from harness import figures as hfig  # noqa: E402
 from harness import report as hreport  # noqa: E402
 
@@ -335,6 +336,26 @@ def build(work: Path, cfg: dict):
                                          "Fig. 7 analogue on the ensemble: rate against tau (D/H <= 0.75)"),
         "Erosion rate against the wall shear stress tau (eq. 10) at the snapshots of every sample while "
         "D/H <= 0.75 (dots), with the median and 10-90 % band in quantile bins of tau per cohesion.")
+
+    # one sample in detail: the first seed (its runs keep the fluid fields), Figs. 4 and the bond failures
+    first = []
+    for C in e.cohesions:
+        r = e.get(e.seeds[0], C) if e.seeds else None
+        if r is not None and r.get("status") == "ok":
+            try:
+                first.append(analyse_run(rundata.load_run(work / "runs" / r["tag"])))
+            except (rundata.RunDataError, ValueError, OSError):
+                pass
+    if first:
+        try:
+            add("fig4_snapshots.png", single.fig_snapshots(first[0]),
+                f"Fig. 4 analogue, one sample (seed {e.seeds[0]}, C/d = {first[0].cohesion:g} N/m): fluid speed "
+                "|u| and the disks at up to four stages of erosion.")
+        except Exception:  # noqa: BLE001 - no fields written (e.g. a run too short for one)
+            pass
+        add("bond_failures.png", single.fig_bond_failures(first),
+            f"One sample (seed {e.seeds[0]}): bond failures against time and position along the sample, "
+            "grain-to-wall bonds (crosses) and grain-to-grain bonds (dots), per cohesion.")
 
     # runtime and machine
     walls = [r["wall_time_s"] or 0.0 for r in runs.values()]

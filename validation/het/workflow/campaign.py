@@ -177,6 +177,19 @@ def status_of(out: Path) -> str | None:
     return run_het.run_status(out)
 
 
+def _lbde(cmd, env, out, spec, sample, t0):
+    """Runs lbde, a progress line every PROGRESS_EVERY s; returns (exit code, stderr)."""
+    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as proc:
+        while True:
+            try:
+                proc.wait(timeout=run_het.PROGRESS_EVERY)
+                break
+            except subprocess.TimeoutExpired:
+                run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
+        _, stderr = proc.communicate()
+    return proc.returncode, stderr
+
+
 def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minutes: float = 0.0) -> int:
     """One HET run, single-threaded; resumes from a checkpoint left by a killed/interrupted attempt.
     Writes het_meta.json (the job's output) last, so that its presence means a finished run."""
@@ -194,18 +207,15 @@ def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minu
         print(f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}", flush=True)
     env = dict(os.environ, OMP_NUM_THREADS="1")  # with --threads 1: one core per run
     t0 = time.time()
-    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as proc:
-        while True:
-            try:
-                proc.wait(timeout=run_het.PROGRESS_EVERY)
-                break
-            except subprocess.TimeoutExpired:
-                run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
-        _, stderr = proc.communicate()
+    rc, stderr = _lbde(cmd, env, out, spec, sample, t0)
+    if resumed and rc == 2:  # the checkpoint belongs to another scene (the run's variant changed): start afresh
+        print(f"[het {spec['tag']}] checkpoint refused ({stderr.strip()[-300:]}): a fresh run", flush=True)
+        resumed = False
+        rc, stderr = _lbde(cmd[:-1], env, out, spec, sample, t0)
     status = status_of(out)
-    if proc.returncode != 0 and not (proc.returncode == DIVERGED_EXIT and status == "diverged"):
-        print(f"[het {spec['tag']}] lbde failed ({proc.returncode}): {stderr.strip()[-2000:]}", file=sys.stderr)
-        return proc.returncode or 1
+    if rc != 0 and not (rc == DIVERGED_EXIT and status == "diverged"):
+        print(f"[het {spec['tag']}] lbde failed ({rc}): {stderr.strip()[-2000:]}", file=sys.stderr)
+        return rc or 1
     summary = json.loads((out / "summary.json").read_text())
     meta = {k: v for k, v in sample.items() if k != "packing"}
     meta["packing"] = sample.get("packing")

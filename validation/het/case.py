@@ -67,6 +67,9 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
     camp = campaign.Campaign(cfg)
     cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra, JOBS_GIVEN)
     print(f"[het campaign] mode {mode}: {len(camp.runs)} runs on {cores} core(s); " + " ".join(cmd), flush=True)
+    if (work / ".snakemake" / "locks").is_dir() and any((work / ".snakemake" / "locks").iterdir()):
+        # a campaign killed without its clean-up (SIGKILL, a lost node) leaves its lock behind
+        subprocess.run([c for c in cmd if c not in ("--quiet", "rules")] + ["--unlock"], capture_output=True)
     with subprocess.Popen(cmd) as proc:
         while True:
             try:

@@ -10,8 +10,8 @@ this module adds only what an ensemble needs:
      [FINAL_MIN, 1) and an end rate <= LEVEL_OFF_MAX x peak; criterion: > SHARE_MIN (most samples).
 (a') cohesion delays but does not limit erosion: the delay is finite if every cohesion's samples
      reach Me/M0 = 0.25 within T; statistic: the smallest share over the cohesions; > SHARE_MIN.
-     A run that does not reach it within T is censored (t > T): it says "no finite delay within T",
-     not "never".
+     A run that does not reach it within T is censored (t > T): not reproduced only if the runs
+     that miss it have levelled off (or never eroded); undecided while one of them is still eroding.
 (b)  higher cohesion delays erosion (Figs. 5, 6): over the seeds, the adjacent cohesion pairs and the
      levels 0.25 and 0.5, the share of paired comparisons in which the higher cohesion reaches the
      level later (stats.later: censored observations count where they decide, 0.5 where they do
@@ -41,6 +41,12 @@ QUANTITIES = (  # key, label, unit
     ("peak_rate", "peak erosion rate", "kg m^-2 s^-1"), ("k_d", "k_d", "s/m"), ("tau_c", "tau_c", "Pa"),
     ("r2", "R² of the fit", "-"), ("near_hole_share", "share of bond failures near the hole walls", "-"),
     ("bonds_broken", "bonds broken", "-"))
+
+
+def still_eroding(r: dict) -> bool:
+    """The run's rate at the end is above LEVEL_OFF_MAX x its peak (it has not levelled off)."""
+    end = r.get("end_rate_ratio")
+    return end is not None and end > LEVEL_OFF_MAX
 
 
 @dataclass
@@ -143,9 +149,17 @@ class Ensemble:
             T = max(self.get(s, C)["t25"]["bound"] for s in n) if n else float("nan")
             per.append(f"C/d = {C:g}: {k}/{len(n)} reach 0.25 (censored: t > {T:.3g} s)" if k < len(n)
                        else f"C/d = {C:g}: {k}/{len(n)} reach 0.25")
+        v = stats.verdict(ci, crit)
+        # a censored run still eroding at T may reach the level later: it cannot refute a finite delay
+        eroding = [self.get(s, C) for s in self.seeds for C in self.cohesions
+                   if self.get(s, C) and not reached(s, C) and still_eroding(self.get(s, C))]
+        if v == stats.NOT_REPRODUCED and eroding:
+            v = stats.UNDECIDED
+            per.append(f"{len(eroding)} censored run(s) still eroding at T (end rate > {LEVEL_OFF_MAX:g} x "
+                       "peak): a longer T decides")
         return EnsembleFinding("a'", "cohesion delays but does not limit erosion (the delay is finite): "
                                "smallest share over the cohesions of samples reaching Me/M0 = 0.25 within T",
-                               ci, crit, stats.verdict(ci, crit), "; ".join(per))
+                               ci, crit, v, "; ".join(per))
 
     def finding_b(self) -> EnsembleFinding:
         pairs = list(zip(self.cohesions, self.cohesions[1:]))

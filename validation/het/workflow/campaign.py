@@ -249,7 +249,7 @@ def load_config(files) -> dict:
 def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     """One line: runs done / total, running, and an ETA from the LB steps left at the measured cost
     per step (finished runs of this campaign, else the running ones, else the configured estimate)."""
-    done = running = 0
+    done = started = 0
     left_steps = 0.0
     spent_steps, spent_wall = 0.0, 0.0
     for tag in camp.runs:
@@ -267,7 +267,7 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
             continue
         row = run_het.last_row(out / "timeseries.csv")
         if row is not None:
-            running += 1
+            started += 1
             frac = min(1.0, float(row["time"]) / camp.runs[tag]["T"])
             left_steps += (1.0 - frac) * total
         else:
@@ -277,7 +277,7 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     eta = left_steps * ms / 1000.0 / cores
     n = len(camp.runs)
     el = f", elapsed {elapsed / 60:.1f} min" if elapsed is not None else ""
-    return (f"[het campaign] runs done {done}/{n} ({100.0 * done / max(1, n):.0f} %), running {running}{el}, "
+    return (f"[het campaign] runs done {done}/{n} ({100.0 * done / max(1, n):.0f} %), started and unfinished {started}{el}, "
             f"ETA {eta / 60:.1f} min ({ms:.2g} ms per LB step on {cores} core(s))")
 
 

@@ -120,6 +120,9 @@ def test_delay_with_a_censored_highest_cohesion_is_reproduced_but_not_finite():
     assert b.ci.value == 1.0 and b.verdict == stats.REPRODUCED
     fin = e.finding_a_finite()
     assert fin.ci.value == 0.0 and fin.verdict == stats.NOT_REPRODUCED
+    # ... but undecided while a censored run is still eroding at T (a longer run may reach the level)
+    recs2 = [dict(r, end_rate_ratio=0.9) if r["C"] == 2.53 else r for r in recs]
+    assert ensemble.Ensemble(recs2, resamples=200).finding_a_finite().verdict == stats.UNDECIDED
     q = e.quantity("t25", 2.53)
     assert q["censored"] == 6 and q["km_median"] == math.inf and q["bound_T"] == 40.0
 

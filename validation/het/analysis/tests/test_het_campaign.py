@@ -1,0 +1,75 @@
+"""The campaign's runs from its configurations (workflow/campaign.py), and the regime map's collapse
+score (ensemble_report.py), without the solver."""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+WF = Path(__file__).resolve().parents[2] / "workflow"
+sys.path.insert(0, str(WF))
+import campaign  # noqa: E402
+
+
+def camp(name):
+    return campaign.Campaign(campaign.load_config([WF / "config" / name]))
+
+
+def test_default_is_paired_seeds_by_cohesions_at_the_papers_dp():
+    c = camp("default.yaml")
+    main = [c.runs[t] for t in c.groups["main"]]
+    assert len({r["seed"] for r in main}) >= 4 and len({r["C"] for r in main}) == 3
+    assert {r["dP"] for r in main} == {0.2} and all(r["variant"] == "base" and r["sets"] == [] for r in main)
+    # paired: every cohesion on every seed (one packing per seed, the sample rule's)
+    assert {(r["seed"], r["C"]) for r in main} == {(s, C) for s in {r["seed"] for r in main}
+                                                   for C in {r["C"] for r in main}}
+
+
+def test_full_has_ten_seeds_studies_sharing_the_default_level_grid_and_regime():
+    c = camp("full.yaml")
+    assert len({c.runs[t]["seed"] for t in c.groups["main"]}) >= 10
+    for name, st in c.studies.items():
+        base = [lv for lv in st["levels"] if lv["default"]]
+        assert len(base) == 1, name                      # one level is the default configuration ...
+        assert set(base[0]["tags"]) <= set(c.groups["main"]), name   # ... and reuses the main runs
+        others = [lv for lv in st["levels"] if not lv["default"]]
+        assert others and all(c.runs[lv["tags"][0]]["sets"] for lv in others), name
+    assert {"damping", "radius_factor", "wall_bonds", "bond_gap", "de_safety"} <= set(c.studies)
+    assert len(c.studies["radius_factor"]["levels"]) == 4
+    assert c.grid and c.h_of(c.grid["levels"][-1]["tags"][0]) < c.h_of(c.grid["levels"][0]["tags"][0])
+    assert len(c.regime["dP"]) >= 4 and min(c.regime["dP"]) >= 0.1 and max(c.regime["dP"]) <= 0.8
+    assert len(set(c.runs)) == len(c.runs)
+
+
+def test_unknown_variant_is_refused_and_text_values_are_read():
+    cfg = campaign.load_config([WF / "config" / "smoke.yaml"])
+    cfg["studies"] = {"x": {"levels": [{"label": "a", "variant": "nope"}]}}
+    with pytest.raises(ValueError, match="nope"):
+        campaign.Campaign(cfg)
+    cfg = campaign.load_config([WF / "config" / "smoke.yaml"])
+    cfg.update(studies="null", grid="null", regime="null", seeds="[2011]")
+    c = campaign.Campaign(cfg)
+    assert len(c.runs) == len(cfg["cohesions"]) and not c.studies and c.grid is None
+
+
+def test_lb_steps_follow_the_lattice_step():
+    c = camp("full.yaml")
+    base = c.grid["levels"][0]["tags"][0]
+    fine = c.grid["levels"][-1]["tags"][0]
+    dt = (1.1 - 0.5) * 5e-5 ** 2 / 3e-6  # dt = (lambda - 1/2) h^2 / (3 nu), paper 2.2
+    assert c.lb_steps(base) == int(np.ceil(c.runs[base]["T"] / dt))
+    assert c.lb_steps(fine) / c.lb_steps(base) == pytest.approx((5e-5 / c.h_of(fine)) ** 2, rel=1e-3)
+
+
+def test_collapse_score_prefers_the_loading_that_holds_every_cohesion():
+    import ensemble_report as er
+    rng = np.random.default_rng(0)
+    recs = []
+    for C in (0.25, 1.01, 2.53):
+        tau = rng.uniform(0.01, 0.05, 40)
+        load = tau / C                       # the rate depends on tau / C only
+        rate = 3.0 * load * (1 + 0.02 * rng.normal(size=tau.size))
+        recs.append({"snap": {"tau": list(tau), "x": list(load), "rate": list(rate), "D_over_H": [0.3] * 40}})
+    good, n = er.collapse_score(recs, "x")
+    bad, _ = er.collapse_score(recs, "tau")
+    assert n == 120 and good > 0.95 and bad < good - 0.3

@@ -225,12 +225,23 @@ def resolution_rows(e: ensemble.Ensemble) -> list:
 
 
 def study_section(name, st, runs, boot) -> tuple[list, list]:
-    head = ["level", "runs"] + [f"({k})" for k in ("a", "a'", "b", "c", "d", "e")]
+    """One row per level: each finding's verdict and statistic [95 % CI] on that level's ensemble and,
+    for the levels other than the default, the change of the statistic from the default level,
+    paired over the seeds, with its interval."""
+    keys = ("a", "a'", "b", "c", "d", "e")
+    head = ["level", "runs"] + [f"({k})" for k in keys]
+    ensembles = [(lv, ens([runs[t] for t in lv["tags"]], boot)) for lv in st["levels"]]
+    default = next((e for lv, e in ensembles if lv["default"]), ensembles[0][1])
     rows = []
-    for lv in st["levels"]:
-        recs = [runs[t] for t in lv["tags"]]
-        found = ens(recs, boot).findings()
-        rows.append([lv["label"], len(recs)] + [f"{fd.verdict}: {fd.ci.text()}" for fd in found])
+    for lv, e in ensembles:
+        found = e.findings()
+        cells = []
+        for fd in found:
+            c = f"{fd.verdict}: {fd.ci.text()}"
+            if e is not default:
+                c += f"; change {default.effect(e, fd.key).text()}"
+            cells.append(c)
+        rows.append([lv["label"], len(e.records)] + cells)
     return head, rows
 
 
@@ -284,8 +295,12 @@ def regime_section(rg, runs, boot) -> tuple[list, list, list]:
         po = stats.bootstrap_mean(onset, *rr)
         kd = stats.describe([x.get("k_d") for x in rs], *rr)
         tc = stats.describe([x.get("tau_c") for x in rs], *rr)
-        div = sum(1 for x in rs if x.get("status") == "diverged")
-        rows.append([f"{dP:g}", f"{C:g}", len(rs), po.text(".2f"), _ci(kd), _ci(tc), div])
+        div = [x for x in rs if x.get("status") == "diverged"]
+        ma = [x["max_mach"] for x in rs if x.get("max_mach") is not None]
+        rows.append([f"{dP:g}", f"{C:g}", len(rs), po.text(".2f"), _ci(kd), _ci(tc), _f(max(ma)) if ma else "–",
+                     f"{len(div)}" + ("" if not div else " (at t = " + ", ".join(_f(x["t_end"]) for x in div)
+                                      + " s; tau = " + ", ".join(_f(x.get("tau_end_mass")) for x in div)
+                                      + " Pa; Ma = " + ", ".join(_f(x.get("mach_end")) for x in div) + ")")])
     coll = []
     for key, label in (("tau", "tau = R dP / L (eq. 10)"), ("tau_over_cohesion", "tau t / (C/d): shear force on a grain over its bond strength"),
                        ("drag_over_bond", "mean hydrodynamic force per grain over its bond strength C = (C/d) d")):
@@ -414,7 +429,8 @@ def build(work: Path, cfg: dict):
         blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
                    ("p", "Each study varies one choice on its seeds x cohesions; every other setting is the "
                          "default configuration (scene.toml). Each cell: the verdict of the finding and its "
-                         "statistic [95 % CI] on that level's ensemble.")]
+                         "statistic [95 % CI] on that level's ensemble; for a level other than the default, "
+                         "the change of the statistic from the default level, paired over the seeds [95 % CI].")]
         for name, st in camp.studies.items():
             head, rows = study_section(name, st, runs, boot)
             blocks += [("p", f"Study `{name}`: {st['choice']}."), ("table", head, rows)]
@@ -427,13 +443,18 @@ def build(work: Path, cfg: dict):
                    ("p", f"P(onset): share of samples whose final Me/M0 reaches {ONSET_FRACTION:g}, with its "
                          "bootstrap interval; k_d and tau_c of the eq. 9 fits: mean ± sd [95 % CI]."),
                    ("table", ["dP [Pa]", "C/d [N/m]", "runs", "P(onset) [95 % CI]", "k_d [s/m]", "tau_c [Pa]",
-                              "diverged"], rows),
+                              "max Ma", "diverged (where the run left the resolved regime)"], rows),
                    ("p", "Is tau the only fluid parameter? The collapse score is the share of the variance of "
                          "log10(rate), over every snapshot of every regime run (all dP and cohesions), that "
                          f"{COLLAPSE_BINS} quantile bins of log10(loading) explain: 1 when one curve of the "
                          "loading holds every run, 0 when it explains nothing. The loading with the highest "
                          "score collapses the cohesions and pressure drops best."),
                    ("table", ["candidate loading", "points", "collapse score"], coll)]
+        scored = [(float(c[2]), c[0]) for c in coll if c[2] not in ("nan", "–")]
+        if scored:
+            best = max(scored)
+            blocks.append(("p", f"Best collapse: {best[1]} (score {best[0]:.3f}); tau alone: "
+                                f"{next((c[2] for c in coll if c[0].startswith('tau =')), '–')}."))
         byCr = {}
         for r in rrecs:
             byCr.setdefault(r["C"], []).append(r)

@@ -116,16 +116,65 @@ class Ensemble:
         obs = [self.get(s, C)[key] for s in seeds if self.get(s, C)]
         return stats.km_median([o["bound"] for o in obs], [o["censored"] for o in obs])
 
+    # ------------------------------------------------------------------ statistics of a set of seeds
+    @staticmethod
+    def _levels_off(r) -> bool:
+        fin, end = r.get("final_fraction"), r.get("end_rate_ratio")
+        return fin is not None and end is not None and FINAL_MIN <= fin < 1.0 and end <= LEVEL_OFF_MAX
+
+    def stat_a(self, ss) -> float:
+        v = [self._levels_off(self.get(s, C)) for s in ss for C in self.cohesions if self.get(s, C)]
+        return float(np.mean(v)) if v else float("nan")
+
+    def stat_a_finite(self, ss) -> float:
+        v = [np.mean([not self.get(s, C)["t25"]["censored"] for s in ss if self.get(s, C)])
+             for C in self.cohesions if any(self.get(s, C) for s in ss)]
+        return float(min(v)) if v else float("nan")
+
+    def stat_b(self, ss) -> float:
+        v = []
+        for s in ss:
+            for c0, c1 in zip(self.cohesions, self.cohesions[1:]):
+                r0, r1 = self.get(s, c0), self.get(s, c1)
+                if r0 is None or r1 is None:
+                    continue
+                for key in LEVELS:
+                    v.append(stats.later((r0[key]["bound"], r0[key]["censored"]),
+                                         (r1[key]["bound"], r1[key]["censored"])))
+        return float(np.mean(v)) if v else float("nan")
+
+    @staticmethod
+    def _growth(r):
+        a, b = r.get("rho_rate_t"), r.get("rho_D_t")
+        return min(a, b) if a is not None and b is not None else None
+
+    def stat_c(self, ss) -> float:
+        v = [self._growth(self.get(s, C)) for s in ss for C in self.cohesions if self.get(s, C)]
+        v = [x for x in v if x is not None]
+        return float(np.mean(v)) if v else float("nan")
+
+    def stat_d(self, ss) -> float:
+        v = [self.get(s, C).get("r2") for s in ss for C in self.cohesions if self.get(s, C)]
+        v = [x for x in v if x is not None]
+        return float(np.mean(v)) if v else float("nan")
+
+    def stat(self, key: str):
+        return {"a": self.stat_a, "a'": self.stat_a_finite, "b": self.stat_b, "c": self.stat_c,
+                "d": self.stat_d, "e": self.kd_spread}[key]
+
+    def effect(self, other: "Ensemble", key: str) -> stats.Interval:
+        """Change of finding `key`'s statistic from this ensemble to `other` on their common seeds,
+        paired (the same resampled seeds in both), with its bootstrap interval."""
+        seeds = np.array(sorted(set(self.seeds) & set(other.seeds)))
+        f0, f1 = self.stat(key), other.stat(key)
+        return stats.bootstrap_units(lambda ix: f1(list(seeds[ix])) - f0(list(seeds[ix])), len(seeds),
+                                     self.resamples, self.level, self.seed)
+
     # ------------------------------------------------------------------ findings
     def finding_a(self) -> EnsembleFinding:
-        def good(r):
-            fin, end = r.get("final_fraction"), r.get("end_rate_ratio")
-            return (fin is not None and end is not None and FINAL_MIN <= fin < 1.0 and end <= LEVEL_OFF_MAX)
+        good = self._levels_off
 
-        def share(ss):
-            v = [good(self.get(s, C)) for s in ss for C in self.cohesions if self.get(s, C)]
-            return float(np.mean(v)) if v else float("nan")
-        ci = self.boot(share)
+        ci = self.boot(self.stat_a)
         crit = stats.Criterion(">", SHARE_MIN)
         per = ", ".join(f"C/d = {C:g}: {sum(good(self.get(s, C)) for s in self.seeds if self.get(s, C))}"
                         f"/{sum(1 for s in self.seeds if self.get(s, C))}" for C in self.cohesions)
@@ -136,11 +185,7 @@ class Ensemble:
     def finding_a_finite(self) -> EnsembleFinding:
         def reached(s, C):
             return not self.get(s, C)["t25"]["censored"]
-
-        def smallest(ss):
-            v = [np.mean([reached(s, C) for s in ss if self.get(s, C)]) for C in self.cohesions]
-            return float(min(v)) if v else float("nan")
-        ci = self.boot(smallest)
+        ci = self.boot(self.stat_a_finite)
         crit = stats.Criterion(">", SHARE_MIN)
         per = []
         for C in self.cohesions:
@@ -162,20 +207,7 @@ class Ensemble:
                                ci, crit, v, "; ".join(per))
 
     def finding_b(self) -> EnsembleFinding:
-        pairs = list(zip(self.cohesions, self.cohesions[1:]))
-
-        def share(ss):
-            v = []
-            for s in ss:
-                for c0, c1 in pairs:
-                    r0, r1 = self.get(s, c0), self.get(s, c1)
-                    if r0 is None or r1 is None:
-                        continue
-                    for key in LEVELS:
-                        v.append(stats.later((r0[key]["bound"], r0[key]["censored"]),
-                                             (r1[key]["bound"], r1[key]["censored"])))
-            return float(np.mean(v)) if v else float("nan")
-        ci = self.boot(share)
+        ci = self.boot(self.stat_b)
         crit = stats.Criterion(">", LATER_MIN)
         parts = []
         for key, lv in zip(LEVELS, ("0.25", "0.5")):
@@ -191,27 +223,15 @@ class Ensemble:
                                + " (censored runs enter as t > T)")
 
     def finding_c(self) -> EnsembleFinding:
-        def val(r):
-            a, b = r.get("rho_rate_t"), r.get("rho_D_t")
-            return min(a, b) if a is not None and b is not None else None
-
-        def mean(ss):
-            v = [val(self.get(s, C)) for s in ss for C in self.cohesions if self.get(s, C)]
-            v = [x for x in v if x is not None]
-            return float(np.mean(v)) if v else float("nan")
-        ci = self.boot(mean)
-        n = sum(1 for r in self.records if val(r) is not None)
+        ci = self.boot(self.stat_c)
+        n = sum(1 for r in self.records if self._growth(r) is not None)
         crit = stats.Criterion(">=", GROWTH_MIN)
         return EnsembleFinding("c", "the rate grows while the hole widens: mean over eroding runs of min "
                                "Spearman (rate, t), (D, t)", ci, crit, stats.verdict(ci, crit),
                                f"{n} of {len(self.records)} runs measurable")
 
     def finding_d(self) -> EnsembleFinding:
-        def mean(ss):
-            v = [self.get(s, C).get("r2") for s in ss for C in self.cohesions if self.get(s, C)]
-            v = [x for x in v if x is not None]
-            return float(np.mean(v)) if v else float("nan")
-        ci = self.boot(mean)
+        ci = self.boot(self.stat_d)
         n = sum(1 for r in self.records if r.get("r2") is not None)
         crit = stats.Criterion(">=", R2_MIN)
         return EnsembleFinding("d", "the linear erosion law (eq. 9) holds: mean R² of the fits", ci, crit,

@@ -152,3 +152,14 @@ def test_kd_spread_and_fit_quality():
     # one cohesion without fits: the spread cannot be measured
     one = [_rec(s, C, 1.0, 2.0, k_d=30.0 if C < 1 else None) for s in range(4) for C in (0.25, 1.01)]
     assert ensemble.Ensemble(one, resamples=100).finding_e().verdict == stats.UNDECIDED
+
+
+def test_effect_of_a_choice_is_paired_over_the_seeds():
+    base = [_rec(s, C, 10.0 * C + s, 20.0 * C + s, r2=0.8 + 0.01 * s) for s in range(6) for C in (0.25, 1.01)]
+    shifted = [dict(r, r2=r["r2"] + 0.05) for r in base]   # the choice raises every R^2 by 0.05
+    e0, e1 = ensemble.Ensemble(base, resamples=400), ensemble.Ensemble(shifted, resamples=400)
+    d = e0.effect(e1, "d")
+    # paired: the seed-to-seed spread of R^2 (0.05) cancels, the interval is the shift itself
+    assert d.value == pytest.approx(0.05) and d.lo == pytest.approx(0.05) and d.hi == pytest.approx(0.05)
+    unpaired = stats.bootstrap_mean([r["r2"] for r in shifted], resamples=400)
+    assert unpaired.hi - unpaired.lo > 0.01

@@ -301,12 +301,20 @@ def regime_section(rg, runs, boot) -> tuple[list, list, list]:
                      f"{len(div)}" + ("" if not div else " (at t = " + ", ".join(_f(x["t_end"]) for x in div)
                                       + " s; tau = " + ", ".join(_f(x.get("tau_end_mass")) for x in div)
                                       + " Pa; Ma = " + ", ".join(_f(x.get("mach_end")) for x in div) + ")")])
-    coll = []
-    for key, label in (("tau", "tau = R dP / L (eq. 10)"), ("tau_over_cohesion", "tau t / (C/d): shear force on a grain over its bond strength"),
-                       ("drag_over_bond", "mean hydrodynamic force per grain over its bond strength C = (C/d) d")):
+    return rows, collapse_rows(recs), recs
+
+
+LOADINGS = (("tau", "tau = R dP / L (eq. 10)"),
+            ("tau_over_cohesion", "tau t / (C/d): shear force on a grain over its bond strength"),
+            ("drag_over_bond", "mean hydrodynamic force per grain over its bond strength C = (C/d) d"))
+
+
+def collapse_rows(recs) -> list:
+    rows = []
+    for key, label in LOADINGS:
         sc, n = collapse_score(recs, key)
-        coll.append([label, n, _f(sc, ".3f")])
-    return rows, coll, recs
+        rows.append([label, n, _f(sc, ".3f")])
+    return rows
 
 
 def machine() -> str:
@@ -425,6 +433,13 @@ def build(work: Path, cfg: dict):
                           "at the end: it has left the resolved regime."),
                     ("table", ["C/d [N/m]", "runs", "mean max Ma", "max Ma", "mean max Re", "max Re", "diverged"],
                      resolution_rows(e))]
+    blocks += [("h2", "Does tau alone carry the fluid's effect? (main ensemble, the paper's dP)"),
+               ("p", "The paper's conclusion: the influence of cohesion disappears when the rate is expressed "
+                     "against tau. Collapse score of each candidate loading over every snapshot of the main "
+                     f"ensemble (all cohesions; D/H <= 0.75): the share of the variance of log10(rate) that "
+                     f"{COLLAPSE_BINS} quantile bins of log10(loading) explain (1: one curve holds every "
+                     "cohesion). The regime map (full mode) asks the same over dP x cohesion."),
+               ("table", ["candidate loading", "points", "collapse score"], collapse_rows(main_recs))]
     if camp.studies:
         blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
                    ("p", "Each study varies one choice on its seeds x cohesions; every other setting is the "

@@ -66,7 +66,10 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
     cfg["cores"] = cores
     camp = campaign.Campaign(cfg)
     cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra, JOBS_GIVEN)
-    print(f"[het campaign] mode {mode}: {len(camp.runs)} runs on {cores} core(s); " + " ".join(cmd), flush=True)
+    steps = sum(camp.lb_steps(t) * (campaign.H_DEFAULT / camp.h_of(t)) ** 2 for t in camp.runs)
+    est = steps * float(cfg.get("ms_per_step", 4.0)) / 1000.0 / max(1, cores) / 60.0
+    print(f"[het campaign] mode {mode}: {len(camp.runs)} runs on {cores} core(s), about {est:.0f} min at "
+          f"{cfg.get('ms_per_step', 4.0)} ms per LB step; " + " ".join(cmd), flush=True)
     if (work / ".snakemake" / "locks").is_dir() and any((work / ".snakemake" / "locks").iterdir()):
         # a campaign killed without its clean-up (SIGKILL, a lost node) leaves its lock behind
         subprocess.run([c for c in cmd if c not in ("--quiet", "rules")] + ["--unlock"], capture_output=True)

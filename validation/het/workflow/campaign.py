@@ -252,6 +252,7 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     done = started = 0
     left_steps = 0.0
     spent_steps, spent_wall = 0.0, 0.0
+    live_steps = 0.0  # LB steps (x nodes) of the unfinished runs so far
     for tag in camp.runs:
         out = work / "runs" / tag
         total = camp.lb_steps(tag) * (H_DEFAULT / camp.h_of(tag)) ** 2  # cost ~ nodes x steps
@@ -270,10 +271,16 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
             started += 1
             frac = min(1.0, float(row["time"]) / camp.runs[tag]["T"])
             left_steps += (1.0 - frac) * total
+            live_steps += frac * total
         else:
             left_steps += total
     cores = max(1, int(camp.cfg.get("cores", 1)))
-    ms = (1000.0 * spent_wall / spent_steps) if spent_steps > 0 else float(camp.cfg.get("ms_per_step", 4.0))
+    if spent_steps > 0:
+        ms = 1000.0 * spent_wall / spent_steps
+    elif elapsed and live_steps > 0:  # before the first run ends: the runs in progress (an upper bound)
+        ms = 1000.0 * elapsed * cores / live_steps
+    else:
+        ms = float(camp.cfg.get("ms_per_step", 4.0))
     eta = left_steps * ms / 1000.0 / cores
     n = len(camp.runs)
     el = f", elapsed {elapsed / 60:.1f} min" if elapsed is not None else ""

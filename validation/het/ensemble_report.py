@@ -40,6 +40,8 @@ CASE = "het"
 TITLE = "Hole Erosion Test: piping erosion of a cohesive 2D disk packing, judged on an ensemble of samples"
 ONSET_FRACTION = 0.01   # regime map: a run "erodes" when its final Me/M0 reaches 1 % (as report.py)
 COLLAPSE_BINS = 8       # regime map: quantile bins of a candidate loading for the collapse score
+MACH_MAX = 0.3          # lattice Mach beyond which the LB's compressibility error, O(Ma^2), exceeds ~10 %:
+                        # a run past it has left the resolved (low-Mach) regime
 COLOURS = single.COLOURS
 
 
@@ -217,6 +219,7 @@ def resolution_rows(e: ensemble.Ensemble) -> list:
         re_ = [r.get("max_reynolds") for r in rs if r.get("max_reynolds") is not None]
         div = [r for r in rs if r.get("status") == "diverged"]
         rows.append([f"{C:g}", len(rs), _f(np.mean(ma)) if ma else "–", _f(max(ma)) if ma else "–",
+                     sum(1 for m in ma if m > MACH_MAX),
                      _f(np.mean(re_)) if re_ else "–", _f(max(re_)) if re_ else "–",
                      f"{len(div)}" + ("" if not div else " (" + "; ".join(
                          f"s{r['seed']}: t = {_f(r['t_end'])} s, tau = {_f(r.get('tau_end_mass'))} Pa, "
@@ -412,6 +415,10 @@ def build(work: Path, cfg: dict):
     sd_t25 = [e.quantity("t25", C) for C in e.cohesions]
     spread = "; ".join(f"C/d = {C:g}: sd/mean of t(0.25) = {_f(d['sd'] / d['mean'] if d['mean'] else float('nan'), '.2f')}"
                        for C, d in zip(e.cohesions, sd_t25) if d["censored"] == 0)
+    ma_all = [r.get("max_mach") for r in main_recs if r.get("max_mach") is not None]
+    hi_ma = sum(1 for m in ma_all if m > MACH_MAX)
+    num += (f" Lattice Mach: at most {max(ma_all):.2f}; {hi_ma} of {len(ma_all)} runs exceed {MACH_MAX:g} (left the "
+            "low-Mach regime)." if ma_all else "")
     top += [("p", num + (f" Sample-to-sample spread: {spread}." if spread else "")),
             ("p", f"Runtime: {len(runs)} runs, {sum(walls) / 60:.1f} min of run wall time in total"
                   + (f", campaign elapsed {elapsed / 60:.1f} min" if elapsed else "")
@@ -430,8 +437,10 @@ def build(work: Path, cfg: dict):
                     ("p", "Ma = u_max / c_s (lattice speed of sound c_s = (h/dt)/sqrt(3)), the largest over the "
                           "run; Re = u_max D / nu with the hole diameter D at the particle snapshots. A run the "
                           "solver stops as diverged is listed with its time, tau (from the eroded mass) and Ma "
-                          "at the end: it has left the resolved regime."),
-                    ("table", ["C/d [N/m]", "runs", "mean max Ma", "max Ma", "mean max Re", "max Re", "diverged"],
+                          "at the end: it has left the resolved regime; so has a run whose Ma exceeds "
+                          f"{MACH_MAX:g} (compressibility error O(Ma²) beyond about 10 %)."),
+                    ("table", ["C/d [N/m]", "runs", "mean max Ma", "max Ma", f"runs with Ma > {MACH_MAX:g}",
+                               "mean max Re", "max Re", "diverged"],
                      resolution_rows(e))]
     blocks += [("h2", "Does tau alone carry the fluid's effect? (main ensemble, the paper's dP)"),
                ("p", "The paper's conclusion: the influence of cohesion disappears when the rate is expressed "

@@ -211,15 +211,34 @@ def quantity_rows(e: ensemble.Ensemble) -> list:
     return rows
 
 
+def mach_crossing(r: dict):
+    """(max Ma while D/H <= 0.75, D/H and tau at the first snapshot with Ma > MACH_MAX or None)."""
+    sn = r.get("snap")
+    if not sn:
+        return None, None
+    ma = np.array([np.nan if v is None else v for v in sn["mach"]], float)
+    dh = np.array([np.nan if v is None else v for v in sn["D_over_H"]], float)
+    tau = np.array([np.nan if v is None else v for v in sn["tau"]], float)
+    fit = np.isfinite(ma) & (dh <= 0.75)
+    over = np.flatnonzero(ma > MACH_MAX)
+    cross = (float(dh[over[0]]), float(tau[over[0]])) if over.size else None
+    return (float(np.max(ma[fit])) if fit.any() else None), cross
+
+
 def resolution_rows(e: ensemble.Ensemble) -> list:
     rows = []
     for C in e.cohesions:
         rs = [e.get(s, C) for s in e.seeds if e.get(s, C)]
+        mc = [mach_crossing(r) for r in rs]
+        ma_fit = [m for m, _ in mc if m is not None]
+        cross = [c for _, c in mc if c is not None]
         ma = [r.get("max_mach") for r in rs if r.get("max_mach") is not None]
         re_ = [r.get("max_reynolds") for r in rs if r.get("max_reynolds") is not None]
         div = [r for r in rs if r.get("status") == "diverged"]
         rows.append([f"{C:g}", len(rs), _f(np.mean(ma)) if ma else "–", _f(max(ma)) if ma else "–",
-                     sum(1 for m in ma if m > MACH_MAX),
+                     sum(1 for m in ma if m > MACH_MAX), _f(max(ma_fit)) if ma_fit else "–",
+                     (f"{len(cross)}: D/H = {_f(np.median([c[0] for c in cross]), '.2f')}, tau = "
+                      f"{_f(np.median([c[1] for c in cross]))} Pa (medians)") if cross else "none",
                      _f(np.mean(re_)) if re_ else "–", _f(max(re_)) if re_ else "–",
                      f"{len(div)}" + ("" if not div else " (" + "; ".join(
                          f"s{r['seed']}: t = {_f(r['t_end'])} s, tau = {_f(r.get('tau_end_mass'))} Pa, "
@@ -440,7 +459,8 @@ def build(work: Path, cfg: dict):
                           "at the end: it has left the resolved regime; so has a run whose Ma exceeds "
                           f"{MACH_MAX:g} (compressibility error O(Ma²) beyond about 10 %)."),
                     ("table", ["C/d [N/m]", "runs", "mean max Ma", "max Ma", f"runs with Ma > {MACH_MAX:g}",
-                               "mean max Re", "max Re", "diverged"],
+                               "max Ma while D/H <= 0.75 (the fit's range)",
+                               f"snapshots crossing Ma = {MACH_MAX:g}: where", "mean max Re", "max Re", "diverged"],
                      resolution_rows(e))]
     blocks += [("h2", "Does tau alone carry the fluid's effect? (main ensemble, the paper's dP)"),
                ("p", "The paper's conclusion: the influence of cohesion disappears when the rate is expressed "

@@ -68,6 +68,13 @@ def analyse(run_dir: Path) -> dict:
            "status": status, "h": _num(meta.get("h")), "resumed": meta.get("resumed", False),
            "wall_time_s": _num(summary.get("wall_time_s")), "steps": summary.get("steps"),
            "local_damping": _num(meta.get("local_damping")), "radius_factor": _num(meta.get("radius_factor"))}
+    sc = summary.get("scene") or {}
+    dem, cpl = sc.get("dem") or {}, sc.get("coupling") or {}
+    out["choices"] = {"dem.local_damping": dem.get("local_damping"), "coupling.radius_factor": cpl.get("radius_factor"),
+                      "dem.bond_walls": dem.get("bond_walls"), "dem.bond_gap": dem.get("bond_gap"),
+                      "dem.safety": dem.get("safety"), "domain.h": (sc.get("domain") or {}).get("h"),
+                      "collision.lambda": (sc.get("collision") or {}).get("lambda"),
+                      "dem_substeps": (summary.get("dem") or {}).get("substeps")}
     out["ms_per_step"] = (1000.0 * out["wall_time_s"] / out["steps"]) if out["steps"] and out["wall_time_s"] else None
     diverged = status == "diverged"
     run = rundata.load_run(run_dir, allow_diverged=diverged)

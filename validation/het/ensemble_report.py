@@ -445,6 +445,14 @@ def build(work: Path, cfg: dict):
                   + (f"; {np.mean(ms):.2f} ms per LB step on average (one thread per run)" if ms else "")
                   + f". Machine: {machine()}.")]
 
+    ch = {}
+    for r in main_recs:
+        for k, v in (r.get("choices") or {}).items():
+            ch.setdefault(k, set()).add(json.dumps(v))
+    if ch:
+        top.append(("p", "Default configuration of every main run (scene.toml; the choices the paper leaves open "
+                         "follow the authors' practice, reasons in validation/het/README.md): "
+                         + ", ".join(f"{k} = {' / '.join(sorted(v))}" for k, v in ch.items()) + "."))
     blocks = top + [("h2", "Quantities per cohesion (main ensemble)"),
                     ("p", "n samples, mean, standard deviation and the 95 % bootstrap interval of the mean. A "
                           "time to a level that a run does not reach within its T is censored (t > T): it "

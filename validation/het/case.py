@@ -45,6 +45,7 @@ def snakemake_cmd(lbde: str, work: Path, reports: Path, mode: str, cores: int, p
                        "--config", f"lbde={Path(lbde).resolve()}", f"reports={reports.resolve()}",
                        f"cores={cores}", *extra,
                        "--rerun-incomplete", "--rerun-triggers", "mtime", "params", "input", "--keep-going",
+                       "--forcerun", "report",  # the report anew every time (it states the campaign's time)
                        "--quiet", "rules"]
     if profile:  # jobs at once: the profile's, unless --cores was given
         cmd += ["--profile", str(profile)] + (["--jobs", str(cores)] if jobs_given else [])
@@ -86,7 +87,9 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
 
 
 def smoke(lbde: str, work: Path, reports: Path, cores: int, profile=None) -> int:
-    """The smoke campaign and its checks; returns the number of failed checks."""
+    """The smoke campaign, from scratch, and its checks; returns the number of failed checks."""
+    import shutil
+    shutil.rmtree(work, ignore_errors=True)  # a test: every rule runs every time
     rc = run_campaign(lbde, work, reports, "smoke", cores, profile)
     fails = int(rc != 0)
     if rc != 0:

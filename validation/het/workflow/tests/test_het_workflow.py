@@ -51,7 +51,7 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     import campaign
     work = tmp_path / "w"
     campaign.job_sample(LBDE, 2011, work / "sample", 0.006, 0.002)
-    spec = {"tag": "t", "seed": 2011, "C": 0.25, "dP": 0.2, "T": 1.0, "variant": "base", "sets": [],
+    spec = {"tag": "t", "seed": 2011, "C": 0.25, "dP": 0.2, "T": 3.0, "variant": "base", "sets": [],
             "fields": False,
             "extra_sets": ["output.checkpoint_every=100", "output.particle_series_every=50"]}
     ref = tmp_path / "ref"
@@ -62,8 +62,7 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, text=True)
     t0 = time.time()
     while not (out / "checkpoint.bin").is_file() and time.time() - t0 < 60:
-        time.sleep(0.01)
-    time.sleep(0.2)
+        time.sleep(0.005)
     os.killpg(p.pid, signal.SIGKILL)  # the job and its lbde, as a cluster's time limit would
     p.wait()
     assert not (out / "het_meta.json").is_file(), "the run finished before it could be killed: lengthen it"

@@ -267,42 +267,62 @@ def study_section(name, st, runs, boot) -> tuple[list, list]:
     return head, rows
 
 
-def grid_section(g, runs, boot) -> tuple[list, list, dict]:
-    """Paired relative changes between the grid levels (the finest against the default), per seed and
-    cohesion: t(0.25) (pairs where both reach it), k_d (both fitted), and the hole diameter history
-    (mean |D_fine - D_base| / H over the common snapshot times)."""
-    levels = g["levels"]
-    base, fine = levels[0], levels[-1]
+def _arr(v):
+    return np.array([np.nan if x is None else x for x in v], float)
+
+
+def grid_compare(base, fine, runs, boot) -> dict:
+    """Paired changes from the default grid level to a finer one, per seed and cohesion: relative
+    change of t(0.25) (pairs where both reach it) and of k_d (both fitted), the hole diameter history
+    (mean |D_fine - D_base| / H over the common snapshot times) and |Me/M0| difference at the end of
+    the finer run (which may be shorter)."""
     rb = {(runs[t]["seed"], runs[t]["C"]): runs[t] for t in base["tags"]}
     rf = {(runs[t]["seed"], runs[t]["C"]): runs[t] for t in fine["tags"]}
-    keys = sorted(set(rb) & set(rf))
-    d_t25, d_kd, d_D = [], [], []
-    for k in keys:
+    d_t25, d_kd, d_D, d_fr = [], [], [], []
+    for k in sorted(set(rb) & set(rf)):
         a, b = rb[k], rf[k]
         if not a["t25"]["censored"] and not b["t25"]["censored"]:
             d_t25.append(b["t25"]["value"] / a["t25"]["value"] - 1.0)
         if a.get("k_d") and b.get("k_d"):
             d_kd.append(b["k_d"] / a["k_d"] - 1.0)
         if a.get("snap") and b.get("snap"):
-            ta, tb = np.array(a["snap"]["t"], float), np.array(b["snap"]["t"], float)
-            Da = np.array([np.nan if v is None else v for v in a["snap"]["D_over_H"]], float)
-            Db = np.array([np.nan if v is None else v for v in b["snap"]["D_over_H"]], float)
+            ta, tb = _arr(a["snap"]["t"]), _arr(b["snap"]["t"])
+            Da, Db = _arr(a["snap"]["D_over_H"]), _arr(b["snap"]["D_over_H"])
             tc = ta[(ta >= tb.min()) & (ta <= tb.max())] if tb.size else np.zeros(0)
             if tc.size:
                 diff = np.abs(np.interp(tc, tb, Db) - np.interp(tc, ta, Da))
                 if np.isfinite(diff).any():
                     d_D.append(float(np.nanmean(diff)))
+        tA, fA = _arr(a["series"]["t"]), _arr(a["series"]["fraction"])
+        te = min(a["t_end"], b["t_end"])
+        okA = np.isfinite(fA)
+        if okA.any() and b.get("final_fraction") is not None and b["t_end"] <= a["t_end"] + 1e-9:
+            d_fr.append(abs(b["final_fraction"] - float(np.interp(te, tA[okA], fA[okA]))))
     r = int(boot.get("resamples", 4000)), float(boot.get("level", 0.95)), int(boot.get("seed", 0))
-    out = {"t25": stats.describe(d_t25, *r), "k_d": stats.describe(d_kd, *r), "D": stats.describe(d_D, *r)}
-    head = ["quantity", f"pairs ({base['label']} -> {fine['label']})", "mean ± sd [95 % CI]"]
-    rows = [["relative change of t(Me/M0 = 0.25)", out["t25"]["n"], _ci(out["t25"])],
-            ["relative change of k_d", out["k_d"]["n"], _ci(out["k_d"])],
-            ["mean |D_fine - D_base| / H over the common snapshots", out["D"]["n"], _ci(out["D"])]]
+    return {"t25": stats.describe(d_t25, *r), "k_d": stats.describe(d_kd, *r), "D": stats.describe(d_D, *r),
+            "fraction": stats.describe(d_fr, *r)}
+
+
+def grid_section(g, runs, boot) -> tuple[list, list, dict]:
+    """Each finer level against the default one (grid_compare), and the Mach numbers reached."""
+    levels = g["levels"]
+    base = levels[0]
+    head = ["quantity", "pairs", "mean ± sd [95 % CI]"]
+    rows, first = [], None
+    for fine in levels[1:]:
+        out = grid_compare(base, fine, runs, boot)
+        first = first or out
+        tag = f"{base['label']} -> {fine['label']}"
+        rows += [[f"relative change of t(Me/M0 = 0.25), {tag}", out["t25"]["n"], _ci(out["t25"])],
+                 [f"relative change of k_d, {tag}", out["k_d"]["n"], _ci(out["k_d"])],
+                 [f"mean |D_fine - D_base| / H over the common snapshots, {tag}", out["D"]["n"], _ci(out["D"])],
+                 [f"|Me/M0 difference| at the end of the finer run, {tag}", out["fraction"]["n"],
+                  _ci(out["fraction"])]]
     for lv in levels:
         recs = [runs[t] for t in lv["tags"]]
         ma = [x["max_mach"] for x in recs if x.get("max_mach") is not None]
         rows.append([f"max lattice Mach, {lv['label']}", len(recs), _f(max(ma)) if ma else "–"])
-    return head, rows, out
+    return head, rows, first
 
 
 def regime_section(rg, runs, boot) -> tuple[list, list, list]:
@@ -426,8 +446,8 @@ def build(work: Path, cfg: dict):
     if camp.grid:
         gh, grow, gout = grid_section(camp.grid, runs, boot)
         num = (f"Numerical uncertainty (grid convergence, {camp.grid['levels'][0]['label']} -> "
-               f"{camp.grid['levels'][-1]['label']}): relative change of t(0.25) {_ci(gout['t25'])}, of k_d "
-               f"{_ci(gout['k_d'])}.")
+               f"{camp.grid['levels'][1]['label']}): relative change of t(0.25) {_ci(gout['t25'])}, of k_d "
+               f"{_ci(gout['k_d'])}, mean |D_fine - D_base| / H {_ci(gout['D'])}.")
     else:
         num = ("Numerical uncertainty: the grid convergence study (h = d/10 against d/14) runs in the full mode "
                "only (ci/report --full); not measured in this mode.")
@@ -487,7 +507,7 @@ def build(work: Path, cfg: dict):
             head, rows = study_section(name, st, runs, boot)
             blocks += [("p", f"Study `{name}`: {st['choice']}."), ("table", head, rows)]
     if camp.grid:
-        blocks += [("h2", "Grid convergence"), ("p", grid_section.__doc__.strip().replace("\n   ", "")),
+        blocks += [("h2", "Grid convergence"), ("p", " ".join(grid_compare.__doc__.split())),
                    ("table", gh, grow)]
     if camp.regime:
         rows, coll, rrecs = regime_section(camp.regime, runs, boot)

@@ -95,8 +95,8 @@ class Campaign:
             g_coh = [float(c) for c in g.get("cohesions", cohesions)]
             g_T = float(g.get("T", T))
             self.grid = {"levels": []}
-            for lv in g["levels"]:
-                tags = [self.add(s, C, dP, g_T, lv["variant"]) for s in g_seeds for C in g_coh]
+            for lv in g["levels"]:  # a level may run a shorter T (a fine lattice over the first seconds)
+                tags = [self.add(s, C, dP, float(lv.get("T", g_T)), lv["variant"]) for s in g_seeds for C in g_coh]
                 self.grid["levels"].append({"label": str(lv["label"]), "variant": lv["variant"],
                                             "d_over_h": float(lv["d_over_h"]), "tags": tags})
         self.regime = None

@@ -55,7 +55,7 @@ def test_unknown_variant_is_refused_and_text_values_are_read():
 def test_lb_steps_follow_the_lattice_step():
     c = camp("full.yaml")
     base = c.grid["levels"][0]["tags"][0]
-    fine = c.grid["levels"][-1]["tags"][0]
+    fine = c.grid["levels"][1]["tags"][0]  # same T as the default level
     dt = (1.1 - 0.5) * 5e-5 ** 2 / 3e-6  # dt = (lambda - 1/2) h^2 / (3 nu), paper 2.2
     assert c.lb_steps(base) == int(np.ceil(c.runs[base]["T"] / dt))
     assert c.lb_steps(fine) / c.lb_steps(base) == pytest.approx((5e-5 / c.h_of(fine)) ** 2, rel=1e-3)

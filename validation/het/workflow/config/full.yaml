@@ -20,6 +20,7 @@ variants:
   gap_paper: ["dem.bond_gap=\"paper\""]
   safety0.4: ["dem.safety=0.4"]
   h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
+  h20: ["domain.h=2.5e-05"]                     # l/1200: d_mean/h = 20.2
 # The studies run on the first six seeds (their default level shares those seeds' main runs).
 studies:
   damping:
@@ -60,6 +61,7 @@ grid:
   levels:
     - {label: "h = l/600 (d/10, default)", variant: base, d_over_h: 10.1}
     - {label: "h = l/840 (d/14)", variant: h14, d_over_h: 14.2}
+    - {label: "h = l/1200 (d/20), first 3 s", variant: h20, d_over_h: 20.2, T: 3.0}
 regime:
   seeds: [2011, 2012, 2013, 2014]
   T: 40.0

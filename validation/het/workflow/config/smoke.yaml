@@ -17,6 +17,7 @@ variants:
   base: []
   damping0.2: ["dem.local_damping=0.2"]
   h14: ["domain.h=3.5714285714285716e-05"]
+  h20: ["domain.h=2.5e-05"]
 studies:
   damping:
     choice: "Cundall local damping in the flow (dem.local_damping)"
@@ -31,6 +32,7 @@ grid:
   levels:
     - {label: "h = l/120 (default)", variant: base, d_over_h: 10.1}
     - {label: "h = l/168", variant: h14, d_over_h: 14.2}
+    - {label: "h = l/240, half the time", variant: h20, d_over_h: 20.2, T: 0.005}
 regime:
   seeds: [2011]
   cohesions: [0.25]

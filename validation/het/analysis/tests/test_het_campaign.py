@@ -73,3 +73,23 @@ def test_collapse_score_prefers_the_loading_that_holds_every_cohesion():
     good, n = er.collapse_score(recs, "x")
     bad, _ = er.collapse_score(recs, "tau")
     assert n == 120 and good > 0.95 and bad < good - 0.3
+
+
+def test_progress_counts_finished_runs_and_extrapolates_the_eta(tmp_path):
+    import json
+    cfg = campaign.load_config([WF / "config" / "default.yaml"])
+    cfg.update(seeds=[1], cohesions=[0.25, 1.01], T=1.0, cores=2)
+    c = campaign.Campaign(cfg)
+    done, running = sorted(c.runs)
+    n = c.lb_steps(done)
+    d = tmp_path / "runs" / done
+    d.mkdir(parents=True)
+    (d / "het_meta.json").write_text("{}")
+    (d / "summary.json").write_text(json.dumps({"steps": n, "wall_time_s": n * 2e-3}))  # 2 ms per step
+    r = tmp_path / "runs" / running
+    r.mkdir(parents=True)
+    (r / "timeseries.csv").write_text("step,time,removed_mass\n0,0,0\n100,0.25,0\n")  # a quarter done
+    line = campaign.progress(c, tmp_path, elapsed=60.0)
+    assert "runs done 1/2" in line and "started and unfinished 1" in line
+    eta_min = 0.75 * n * 2e-3 / 2 / 60  # three quarters of a run left, 2 ms per step, two cores
+    assert f"ETA {eta_min:.1f} min" in line and "2 ms per LB step" in line

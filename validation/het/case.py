@@ -31,6 +31,7 @@ WORKFLOW = HERE / "workflow"
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(WORKFLOW))
 import campaign  # noqa: E402
+import het_baseline  # noqa: E402
 
 CONFIGS = {"smoke": "smoke.yaml", "reduced": "default.yaml", "full": "full.yaml"}
 JOBS_GIVEN = True      # main(): --cores given on the command line
@@ -54,18 +55,27 @@ def snakemake_cmd(lbde: str, work: Path, reports: Path, mode: str, cores: int, p
     return cmd
 
 
-def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, profile=None, extra=()) -> int:
-    """Snakemake in a subprocess; a progress line (runs done / total, ETA) every PROGRESS_EVERY s."""
-    work.mkdir(parents=True, exist_ok=True)
-    t0 = time.time()
-    (work / "campaign_times.json").write_text(json.dumps({"start": t0, "mode": mode, "cores": cores}))
+def campaign_config(mode: str, extra=(), cores: int = 1) -> dict:
     cfg = campaign.load_config([WORKFLOW / "config" / CONFIGS[mode]])
     import yaml
     for kv in extra:  # the --config overrides, as snakemake reads them
         k, v = kv.split("=", 1)
         cfg[k] = yaml.safe_load(v)
     cfg["cores"] = cores
-    camp = campaign.Campaign(cfg)
+    return cfg
+
+
+def load_campaign(mode: str, extra=(), cores: int = 1):
+    return campaign.Campaign(campaign_config(mode, extra, cores))
+
+
+def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, profile=None, extra=()) -> int:
+    """Snakemake in a subprocess; a progress line (runs done / total, ETA) every PROGRESS_EVERY s."""
+    work.mkdir(parents=True, exist_ok=True)
+    t0 = time.time()
+    (work / "campaign_times.json").write_text(json.dumps({"start": t0, "mode": mode, "cores": cores}))
+    camp = load_campaign(mode, extra, cores)
+    cfg = camp.cfg
     cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra, JOBS_GIVEN)
     steps = sum(camp.lb_steps(t) * (campaign.H_DEFAULT / camp.h_of(t)) ** 2 for t in camp.runs)
     est = steps * float(cfg.get("ms_per_step", 4.0)) / 1000.0 / max(1, cores) / 60.0
@@ -147,6 +157,8 @@ def main():
                     "$LBDE_HET_CORES or the machine's cores; with --profile: jobs at once (default: the profile's)")
     ap.add_argument("--profile", type=Path, help="a Snakemake profile (e.g. workflow/profiles/slurm)")
     ap.add_argument("--config", nargs="*", default=[], help="further KEY=VALUE for snakemake --config")
+    ap.add_argument("--update-baseline", action="store_true",
+                    help="write the mode's regression baseline (het_baseline.py) from this campaign, then compare")
     a = ap.parse_args()
     a.work = a.work.resolve()  # scene paths resolve against the scene's folder, so pass absolute ones
     a.reports = a.reports.resolve()
@@ -154,10 +166,16 @@ def main():
     JOBS_GIVEN = a.cores is not None
     if a.cores is None:
         a.cores = int(os.environ.get("LBDE_HET_CORES", os.cpu_count() or 1))
-    if a.mode == "smoke":
-        sys.exit(1 if smoke(a.lbde, a.work, a.reports, a.cores, a.profile) else 0)
+    update = a.update_baseline or os.environ.get("LBDE_UPDATE_BASELINES") == "1"
     extra = [*a.config] if a.config else []
-    sys.exit(run_campaign(a.lbde, a.work, a.reports, a.mode, a.cores, a.profile, extra))
+    if a.mode == "smoke":
+        fails = smoke(a.lbde, a.work, a.reports, a.cores, a.profile)
+    else:
+        fails = run_campaign(a.lbde, a.work, a.reports, a.mode, a.cores, a.profile, extra)
+    # the deterministic quantities per seed against the committed baseline (not with --config overrides)
+    if not extra:
+        fails += het_baseline.check(a.work, load_campaign(a.mode, extra, a.cores), a.mode, a.reports, update)
+    sys.exit(1 if fails else 0)
 
 
 if __name__ == "__main__":

@@ -34,7 +34,7 @@ struct BoundaryLink {
 // q in [0, 1] of the link, from |x + q e_k - c|^2 = r^2 (smaller root; exact circle intersection).
 double link_wall_fraction(const DiskGeometry& g, std::size_t d, int i, int j, int k);
 
-class ParticleBoundary final : public lb::Boundary {
+class ParticleBoundary final : public lb::RowFusedBoundary {
  public:
   ParticleBoundary(const SolidMap& map, const DiskGeometry& disks, BounceBack scheme = BounceBack::simple)
       : map_(map), disks_(disks), scheme_(scheme) {}
@@ -53,7 +53,6 @@ class ParticleBoundary final : public lb::Boundary {
   // last row of its FB nodes is handed over if the others were (its rows are then still in cache),
   // on the thread handing it over; else, next to another thread's block, in finish_rows() after
   // the sweep. The same arithmetic per disk as apply()/fill_ghosts(), the same bits.
-  bool fuses_rows() const override { return true; }
   void begin_rows(const lb::Lattice& lat) override;
   void apply_rows(const lb::Lattice& lat, double* f, bool swapped, int j0, int j1) override;
   void finish_rows(const lb::Lattice& lat, double* f, bool swapped) override;

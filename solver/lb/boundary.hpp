@@ -25,25 +25,26 @@ class Boundary {
   // runs after the odd sweep as after a two-lattice sweep. Only when in_place_ready().
   virtual void fill_ghosts(const Lattice& lat, double* f, double gx, double gy);
   virtual bool in_place_ready() const { return false; }
-  // Row-fused form for the in-place sweep (optional): together, begin_rows(), apply_rows() on
-  // every row and finish_rows() do what apply() (swapped = false, after an odd sweep) or
-  // fill_ghosts() (swapped = true, after an even one) does. apply_rows() is called from inside the
-  // sweep (CollideStream::RowHook) once rows [j0, j1) and their neighbour rows are swept, while
-  // they are in cache, each row once, concurrently on disjoint rows; the operator may do its work
-  // there or as soon as all the rows a piece of it needs were handed over. Only for operators that
-  // read no population another operator writes in the same step and write none another reads (the
-  // fluid runs them before the others): the disk links.
-  virtual bool fuses_rows() const { return false; }
-  virtual void begin_rows(const Lattice& lat);
-  virtual void apply_rows(const Lattice& lat, double* f, bool swapped, int j0, int j1);
-  virtual void finish_rows(const Lattice& lat, double* f, bool swapped);
   virtual BoundaryStage stage() const = 0;
   virtual std::string describe() const = 0;
 };
 
 inline void Boundary::fill_ghosts(const Lattice&, double*, double, double) {}
-inline void Boundary::begin_rows(const Lattice&) {}
-inline void Boundary::apply_rows(const Lattice&, double*, bool, int, int) {}
-inline void Boundary::finish_rows(const Lattice&, double*, bool) {}
+
+// A boundary with a row-fused form for the in-place sweep: together, begin_rows(), apply_rows() on
+// every row and finish_rows() do what apply() (swapped = false, after an odd sweep) or
+// fill_ghosts() (swapped = true, after an even one) does. apply_rows() is called from inside the
+// sweep (CollideStream::RowHook) once rows [j0, j1) and their neighbour rows are swept, while they
+// are in cache, each row once, concurrently on disjoint rows; the operator may do its work there or
+// as soon as all the rows a piece of it needs were handed over. Only for operators that read no
+// population another operator writes in the same step and write none another reads (the fluid runs
+// them before the others): the disk links (coupling::ParticleBoundary). The fluid finds these
+// operators once, when they are added, not at every step.
+class RowFusedBoundary : public Boundary {
+ public:
+  virtual void begin_rows(const Lattice& lat) = 0;
+  virtual void apply_rows(const Lattice& lat, double* f, bool swapped, int j0, int j1) = 0;
+  virtual void finish_rows(const Lattice& lat, double* f, bool swapped) = 0;
+};
 
 }  // namespace lbde::lb

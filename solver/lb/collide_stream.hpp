@@ -49,7 +49,7 @@ class CollideStream {
   // (Boundary::fill_ghosts). Same arithmetic as run(): the same bits after every odd sweep.
   // `rows` (optional): work fused into the sweep, called with the rows [j0, j1) once every row
   // from j0 - 1 to j1 (those on the lattice) has been swept, each row exactly once, from several
-  // threads at a time on disjoint rows (Boundary::apply_rows: the rows are still in cache).
+  // threads at a time on disjoint rows (RowFusedBoundary::apply_rows: the rows are still in cache).
   using RowHook = std::function<void(int j0, int j1)>;
   virtual void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy,
                             const RowHook* rows = nullptr, double* density = nullptr) const = 0;

@@ -22,6 +22,17 @@ Fluid::Fluid(int nx, int ny, std::unique_ptr<CollideStream> sweep,
     throw std::invalid_argument("in-place (AA) storage: a boundary has no in-place form");
   in_place_ = storage_ != Storage::two_lattice && ready;
   if (!in_place_) pop_.ensure_two();  // the in-place scheme keeps one array
+  index_fused();
+}
+
+void Fluid::index_fused() {
+  fused_of_.clear();
+  fused_.clear();
+  for (const auto& b : boundaries_) {
+    auto* r = dynamic_cast<RowFusedBoundary*>(b.get());
+    fused_of_.push_back(r);
+    if (r) fused_.push_back(r);
+  }
 }
 
 void Fluid::init_equilibrium(double rho, double ux, double uy) {
@@ -62,6 +73,7 @@ Boundary& Fluid::add_boundary(std::unique_ptr<Boundary> b) {
   boundaries_.push_back(std::move(b));
   std::stable_sort(boundaries_.begin(), boundaries_.end(),
                    [](const auto& a, const auto& c) { return a->stage() < c->stage(); });
+  index_fused();
   return ref;
 }
 
@@ -95,25 +107,23 @@ void Fluid::keep_density(bool on) {
 
 void Fluid::step_in_place(bool even) {
   double* f = pop_.cur_base();
-  // Operators with a row-fused form run inside the sweep, row by row behind it (Boundary::
+  // Operators with a row-fused form run inside the sweep, row by row behind it (RowFusedBoundary::
   // apply_rows): the same arithmetic on the same values as after the sweep, with the rows in cache.
-  std::vector<Boundary*> fused;
-  for (const auto& b : boundaries_)
-    if (row_fusion_ && b->fuses_rows()) {
-      fused.push_back(b.get());
-      b->begin_rows(lat_);
-    }
+  const bool fuse = row_fusion_ && !fused_.empty();
+  if (fuse)
+    for (RowFusedBoundary* b : fused_) b->begin_rows(lat_);
   const CollideStream::RowHook rows = [&](int j0, int j1) {
-    for (Boundary* b : fused) b->apply_rows(lat_, f, even, j0, j1);
+    for (RowFusedBoundary* b : fused_) b->apply_rows(lat_, f, even, j0, j1);
   };
-  sweep_->run_in_place(lat_, f, !even, gx_, gy_, fused.empty() ? nullptr : &rows, density_out());
-  for (const auto& b : boundaries_) {
-    if (row_fusion_ && b->fuses_rows())
-      b->finish_rows(lat_, f, even);
+  sweep_->run_in_place(lat_, f, !even, gx_, gy_, fuse ? &rows : nullptr, density_out());
+  for (std::size_t n = 0; n < boundaries_.size(); ++n) {
+    Boundary& b = *boundaries_[n];
+    if (fuse && fused_of_[n])
+      fused_of_[n]->finish_rows(lat_, f, even);
     else if (even)
-      b->fill_ghosts(lat_, f, gx_, gy_);
+      b.fill_ghosts(lat_, f, gx_, gy_);
     else
-      b->apply(lat_, f, gx_, gy_);
+      b.apply(lat_, f, gx_, gy_);
   }
 }
 

@@ -53,7 +53,7 @@ class Fluid {
   double gy() const { return gy_; }
   const CollideStream& sweep() const { return *sweep_; }
   const std::vector<std::unique_ptr<Boundary>>& boundaries() const { return boundaries_; }
-  // In place: whether boundaries with a row-fused form (Boundary::fuses_rows) run inside the sweep
+  // In place: whether boundaries with a row-fused form (RowFusedBoundary) run inside the sweep
   // (default) or after it like the others; the same bits either way (a switch for benchmarks).
   void set_row_fusion(bool on) { row_fusion_ = on; }
   bool row_fusion() const { return row_fusion_; }
@@ -89,6 +89,11 @@ class Fluid {
   Populations pop_;
   std::unique_ptr<CollideStream> sweep_;
   std::vector<std::unique_ptr<Boundary>> boundaries_;
+  // The row-fused form of each boundary (nullptr: none), in the order of boundaries_, and those that
+  // have one; found once in index_fused() when the boundaries change, not at every step.
+  std::vector<RowFusedBoundary*> fused_of_;
+  std::vector<RowFusedBoundary*> fused_;
+  void index_fused();
   bool row_fusion_ = true;
   std::vector<double> density_;  // keep_density(): rho of each node at its last collision
   double* density_out() { return density_.empty() ? nullptr : density_.data(); }  // for the sweep

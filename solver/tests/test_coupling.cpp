@@ -260,7 +260,7 @@ TEST(Coupling, CoupledRunsAreBitwiseReproducible) {
   }
 }
 
-// The disk links fused into the in-place sweep (lb::Boundary::apply_rows, run as soon as a disk's
+// The disk links fused into the in-place sweep (lb::RowFusedBoundary::apply_rows, run as soon as a disk's
 // rows are swept, by whichever thread) against the same links after the sweep: the same bits, with
 // 1 and 2 threads, on a lattice large enough for the threaded sweep (thread seams cross disks).
 TEST(Coupling, LinksFusedIntoTheSweepGiveTheSameBitsAsAfterIt) {

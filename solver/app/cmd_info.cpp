@@ -37,7 +37,7 @@ int cmd_info(const CliArgs& args) {
   std::printf("kind             %s\n", model->coupler() ? "coupled LB-DE" : model->fluid() ? "fluid (LB)" : "discrete elements (DEM)");
   if (const auto* e = model->engine()) {
     const auto& d = model->dem_info();
-    std::printf("particles        %zu (%s mass convention)\n", e->size(), sc.dem.mass_convention.c_str());
+    std::printf("particles        %zu (%s mass convention)\n", e->size(), scene::name(sc.dem.mass_convention));
     if (!d["dt_crit"].is_null()) std::printf("DE critical step %.6g s (safe: %.6g s)\n", d["dt_crit"].get<double>(), d["dt_allowed"].get<double>());
     std::printf("DE step          %.6g s", d["dt"].get<double>());
     if (d.contains("substeps")) std::printf(" (%lld sub-steps per LB step)", d["substeps"].get<long long>());
@@ -55,14 +55,14 @@ int cmd_info(const CliArgs& args) {
   std::printf("dt               %.6g s\n", p.dt);
   std::printf("C = h/dt         %.6g m/s\n", p.C);
   std::printf("c_s = C/sqrt(3)  %.6g m/s\n", p.cs);
-  std::printf("collision        %s, lambda = %.10g", sc.collision.model.c_str(), p.tau);
+  std::printf("collision        %s, lambda = %.10g", scene::name(sc.collision.model), p.tau);
   if (p.tau_minus > 0) std::printf(", magic = %.6g, lambda- = %.10g", sc.collision.magic, p.tau_minus);
   std::printf("\nnu (lattice)     %.6g\n", p.nu_lattice);
   std::printf("u_ref            %.6g m/s (%s)\n", p.u_ref, p.u_ref_from.empty() ? "no velocity scale" : p.u_ref_from.c_str());
   std::printf("Mach u_ref/C     %.4g%s\n", p.mach, p.mach > 0.1 ? "  (above 0.1: compressibility error > 1%)" : "");
   std::printf("Reynolds u_ref L/nu  %.4g (L = %.6g m: %s)\n", p.reynolds, p.reynolds_length, p.reynolds_length_from.c_str());
   const char* names[4] = {"left", "right", "bottom", "top"};
-  for (int s = 0; s < 4; ++s) std::printf("boundary %-7s %s\n", names[s], sc.sides[s].type.c_str());
+  for (int s = 0; s < 4; ++s) std::printf("boundary %-7s %s\n", names[s], scene::name(sc.sides[s].type));
   return kOk;
 }
 

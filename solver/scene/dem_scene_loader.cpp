@@ -41,7 +41,7 @@ void check_initial_overlaps(TomlReader& r, const std::vector<ParticleSpec>& ps, 
     for (std::size_t ib = ia + 1; ib < order.size(); ++ib) {
       const ParticleSpec& b = ps[order[ib]];
       if (b.x - b.radius > a.x + a.radius) break;  // every later disk starts right of a
-      if (a.motion != "free" && b.motion != "free") continue;
+      if (a.motion != Motion::free && b.motion != Motion::free) continue;
       const double overlap = a.radius + b.radius - std::hypot(a.x - b.x, a.y - b.y);
       const double rmin = std::min(a.radius, b.radius);
       if (overlap <= limit * rmin * (1.0 + 1e-9)) continue;
@@ -88,7 +88,7 @@ void read_particle_table(TomlReader& r, std::size_t k, ParticleSpec& p) {
   }
   p.velocity = r.vec2(b + ".velocity", {0, 0});
   p.omega = r.number(b + ".omega", 0.0);
-  p.motion = r.string(b + ".motion", "free", {"free", "fixed", "imposed"});
+  p.motion = r.choice(b + ".motion", Motion::free);
 }
 
 // The mass and moment of inertia of every disk, and its contact frequency squared w^2 = kn (1/m + r^2/I)
@@ -96,7 +96,7 @@ void read_particle_table(TomlReader& r, std::size_t k, ParticleSpec& p) {
 // damping factor there, must be ordinary floating-point numbers: a density of 1e-300 kg/m^3 makes
 // w^2 overflow, and the critical step then reads as unbounded. Named on the density the disk took.
 void check_disk_masses(TomlReader& r, const DemSpec& d) {
-  const auto conv = d.mass_convention == "sphere" ? dem::MassConvention::sphere : dem::MassConvention::disk;
+  const auto conv = d.mass_convention == MassConvention::sphere ? dem::MassConvention::sphere : dem::MassConvention::disk;
   for (const auto& p : d.particles) {
     const auto mp = dem::mass_properties(conv, p.radius, p.density, d.thickness);
     const double kn = d.kn_over_d * 2.0 * p.radius;  // kn = (kn/d) d with d = 2 r (paper 2.1)
@@ -106,7 +106,7 @@ void check_disk_masses(TomlReader& r, const DemSpec& d) {
                                 ? (p.density_given ? p.origin + ".density" : "dem.density")
                                 : (p.density_given ? "dem.particles_csv" : "dem.density");
     r.fail(key, "disk of radius " + fmt(p.radius) + " m" + disk_where(p) + " with density " + fmt(p.density) +
-                    " kg/m^3 has mass " + fmt(mp.mass) + " kg (" + d.mass_convention +
+                    " kg/m^3 has mass " + fmt(mp.mass) + " kg (" + name(d.mass_convention) +
                     " convention) and contact frequency^2 kn (1/m + r^2/I) = " + fmt(w2) +
                     " 1/s^2: outside the floating-point range; give a physical density (or dem.kn_over_d)");
   }
@@ -123,7 +123,7 @@ std::string particle_where(const ParticleSpec& p) {
 
 void read_dem(TomlReader& r, Scene& sc) {
   DemSpec& d = sc.dem;
-  d.mass_convention = r.string("dem.mass_convention", "disk", {"disk", "sphere"});
+  d.mass_convention = r.choice("dem.mass_convention", MassConvention::disk);
   d.thickness = r.number("dem.thickness", 1.0);
   r.require(d.thickness > 0, "dem.thickness", "must be > 0");
   d.density = r.number("dem.density", 2650.0);
@@ -146,7 +146,7 @@ void read_dem(TomlReader& r, Scene& sc) {
   if (d.bond_at_start) {
     d.bond_tolerance = r.number("dem.bond_tolerance", 0.0);
     r.require(d.bond_tolerance >= 0, "dem.bond_tolerance", "must be >= 0");
-    d.bond_gap = r.string("dem.bond_gap", "paper", {"paper", "stress_free"});
+    d.bond_gap = r.choice("dem.bond_gap", BondGap::paper);
     d.bond_walls = r.boolean("dem.bond_walls", false);
   }
   // Particles: [[particles]] tables and/or a CSV file.
@@ -233,7 +233,7 @@ void read_coupling(TomlReader& r, Scene& sc) {
   c.substeps = r.integer("coupling.substeps", 0);
   r.require(c.substeps >= 0, "coupling.substeps", "must be >= 0 (0: automatic)");
   c.average_two_steps = r.boolean("coupling.average_two_steps", true);
-  c.bounce_back = r.string("coupling.bounce_back", "simple", {"simple", "bouzidi"});
+  c.bounce_back = r.choice("coupling.bounce_back", BounceBack::simple);
   c.thickness = r.number("coupling.thickness", sc.dem.thickness);
   r.require(c.thickness > 0, "coupling.thickness", "must be > 0");
   // Disks the lattice cannot carry (verification/stability, hard cases). C = h / dt = 3 nu / ((lambda - 1/2) h).
@@ -249,7 +249,7 @@ void read_coupling(TomlReader& r, Scene& sc) {
                  " lattice nodes across as the fluid sees it (2 r coupling.radius_factor / h, h = " + fmt(h) +
                  " m), fewer than " + fmt(kMinDiskNodes) + ": its boundary is not resolved; refine domain.h to at most " +
                  fmt(2.0 * p.radius * c.radius_factor / kMinDiskNodes) + " m or enlarge the disk");
-    if (p.motion == "fixed") continue;
+    if (p.motion == Motion::fixed) continue;
     // Surface speed above kMaxDiskSpeed x C: the moving bounce-back's error grows as (u/C)^2 and near 0.5 C
     // the fluid diverges. Only the initial / imposed speed is known here.
     const double speed = std::hypot(p.velocity[0], p.velocity[1]) + std::abs(p.omega) * p.radius;

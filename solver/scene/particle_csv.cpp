@@ -85,9 +85,8 @@ std::vector<ParticleSpec> read_particles_csv(std::istream& in, const std::string
     if (col.count("vy")) p.velocity[1] = number("vy");
     if (col.count("omega")) p.omega = number("omega");
     if (col.count("motion")) {
-      p.motion = cells[col.at("motion")];
-      if (p.motion != "free" && p.motion != "fixed" && p.motion != "imposed")
-        fail("column 'motion': '" + p.motion + "' is not one of free, fixed, imposed");
+      const std::string& word = cells[col.at("motion")];
+      if (!parse_choice(word, p.motion)) fail("column 'motion': '" + word + "' is not one of free, fixed, imposed");
     }
     if (!(p.radius > 0)) fail("column 'radius': must be > 0");
     if (col.count("density") && !(p.density > 0)) fail("column 'density': must be > 0");

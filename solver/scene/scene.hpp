@@ -6,14 +6,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/choices.hpp"
+
 namespace lbde::scene {
 
 using Vec2 = std::array<double, 2>;
 
 struct SideSpec {
-  std::string type;       // periodic | wall | moving_wall | pressure | velocity
+  SideType type = SideType::wall;  // required in a scene file
   Vec2 velocity{0, 0};    // m/s
-  std::string profile = "uniform";
+  Profile profile = Profile::uniform;
   double pressure = 0.0;  // Pa (gauge)
 };
 
@@ -32,7 +34,7 @@ struct FluidSpec {
 };
 
 struct CollisionSpec {
-  std::string model = "bgk";
+  CollisionModel model = CollisionModel::bgk;
   double lambda = 0;
   double magic = 3.0 / 16.0;
 };
@@ -69,7 +71,7 @@ struct ParticleSpec {
   bool density_given = false;       // the disk's own density (a [[particles]] key or a CSV column)
   Vec2 velocity{0, 0};              // m/s
   double omega = 0;                 // rad/s
-  std::string motion = "free";      // free | fixed | imposed
+  Motion motion = Motion::free;
   std::string origin;               // where it was given, for messages ("particles.3", "file.csv:12")
 };
 
@@ -83,7 +85,7 @@ struct SinkSpec {
 
 struct DemSpec {
   bool present = false;
-  std::string mass_convention = "disk";
+  MassConvention mass_convention = MassConvention::disk;
   double thickness = 1.0;  // m
   double density = 2650;   // kg/m^3
   double kn_over_d = 0, ks_over_kn = 0.4, friction_deg = 20, cn_over_d = 0, cs_over_d = 0;
@@ -95,7 +97,7 @@ struct DemSpec {
   double max_initial_overlap = 0.05;  // of the smaller radius (disk pairs) or the radius (walls)
   bool bond_at_start = false;
   double bond_tolerance = 0;  // m
-  std::string bond_gap = "paper";
+  BondGap bond_gap = BondGap::paper;
   bool bond_walls = false;
   std::string particles_csv;
   std::vector<ParticleSpec> particles;
@@ -108,7 +110,7 @@ struct CouplingSpec {
   long long substeps = 0;  // 0: the fewest that keep dt_DE below safety x critical
   bool average_two_steps = true;
   double thickness = 0;    // m; 0: dem.thickness
-  std::string bounce_back = "simple";  // simple | bouzidi
+  BounceBack bounce_back = BounceBack::simple;
 };
 
 struct Scene {

@@ -71,11 +71,11 @@ void read_fluid(TomlReader& r, FluidSpec& f) {
 }
 
 void read_collision(TomlReader& r, CollisionSpec& c) {
-  c.model = r.string("collision.model", "bgk", {"bgk", "trt"});
+  c.model = r.choice("collision.model", CollisionModel::bgk);
   c.lambda = r.required_number("collision.lambda");
   r.require(c.lambda > 0.5, "collision.lambda",
             "must be > 1/2 (got " + fmt(c.lambda) + "; lambda <= 1/2 gives a viscosity <= 0)");
-  if (c.model == "trt") {
+  if (c.model == CollisionModel::trt) {
     c.magic = r.number("collision.magic", 3.0 / 16.0);
     r.require(c.magic > 0, "collision.magic", "must be > 0 (got " + fmt(c.magic) + ")");
   }
@@ -85,19 +85,19 @@ void read_sides(TomlReader& r, std::array<SideSpec, 4>& sides) {
   for (int s = 0; s < 4; ++s) {
     const std::string base = std::string("boundary.") + kSides[s];
     SideSpec& b = sides[s];
-    b.type = r.required_string(base + ".type", {"periodic", "wall", "moving_wall", "pressure", "velocity"});
-    if (b.type == "moving_wall" || b.type == "velocity") {
+    b.type = r.required_choice<SideType>(base + ".type");
+    if (b.type == SideType::moving_wall || b.type == SideType::velocity) {
       auto v = r.vec2(base + ".velocity");
-      if (!v) r.fail(base + ".velocity", "missing (required for type \"" + b.type + "\")");
+      if (!v) r.fail(base + ".velocity", "missing (required for type \"" + std::string(name(b.type)) + "\")");
       b.velocity = *v;
     }
-    if (b.type == "velocity") b.profile = r.string(base + ".profile", "uniform", {"uniform", "parabolic"});
-    if (b.type == "pressure") {
+    if (b.type == SideType::velocity) b.profile = r.choice(base + ".profile", Profile::uniform);
+    if (b.type == SideType::pressure) {
       auto p = r.number(base + ".pressure");
       if (!p) r.fail(base + ".pressure", "missing (required for type \"pressure\")");
       b.pressure = *p;
     }
-    if (b.type == "moving_wall") {
+    if (b.type == SideType::moving_wall) {
       const bool vertical = s < 2;  // left/right walls slide along y
       const double normal = vertical ? b.velocity[0] : b.velocity[1];
       r.require(normal == 0.0, base + ".velocity",
@@ -107,12 +107,12 @@ void read_sides(TomlReader& r, std::array<SideSpec, 4>& sides) {
   // Consistency of the four sides.
   for (int axis = 0; axis < 2; ++axis) {
     const SideSpec &a = sides[2 * axis], &b = sides[2 * axis + 1];
-    if ((a.type == "periodic") != (b.type == "periodic"))
-      r.fail(std::string("boundary.") + kSides[a.type == "periodic" ? 2 * axis : 2 * axis + 1] + ".type",
+    if ((a.type == SideType::periodic) != (b.type == SideType::periodic))
+      r.fail(std::string("boundary.") + kSides[a.type == SideType::periodic ? 2 * axis : 2 * axis + 1] + ".type",
              std::string("periodic needs the opposite side periodic too (") + kSides[2 * axis] + " is \"" +
-                 a.type + "\", " + kSides[2 * axis + 1] + " is \"" + b.type + "\")");
+                 name(a.type) + "\", " + kSides[2 * axis + 1] + " is \"" + name(b.type) + "\")");
   }
-  auto open = [](const SideSpec& s) { return s.type == "pressure" || s.type == "velocity"; };
+  auto open = [](const SideSpec& s) { return s.type == SideType::pressure || s.type == SideType::velocity; };
   for (int v = 0; v < 2; ++v)
     for (int h = 2; h < 4; ++h)
       if (open(sides[v]) && open(sides[h]))
@@ -148,7 +148,7 @@ void check_pressure_levels(TomlReader& r, const Scene& sc) {
   auto density = [&](double p) { return 1.0 + p / (sc.fluid.rho0 * C * C / 3.0); };
   for (int s = 0; s < 4; ++s) {
     const SideSpec& b = sc.sides[s];
-    if (b.type != "pressure") continue;
+    if (b.type != SideType::pressure) continue;
     const std::string key = std::string("boundary.") + kSides[s] + ".pressure";
     r.require(b.pressure > p_floor, key,
               "gauge pressure " + fmt(b.pressure) + " Pa is lattice density " + fmt(density(b.pressure)) +

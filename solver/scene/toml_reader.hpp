@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "scene/choices.hpp"
 #include "scene/scene_error.hpp"
 
 namespace lbde::scene {
@@ -30,6 +31,19 @@ class TomlReader {
   std::string string(const std::string& path, const std::string& fallback,
                      const std::vector<std::string>& allowed);
   std::string required_string(const std::string& path, const std::vector<std::string>& allowed);
+  // A choice (scene/choices.hpp): string() over the words of E, decoded once here.
+  template <class E>
+  E choice(const std::string& path, E fallback) {
+    E e = fallback;
+    parse_choice(string(path, name(fallback), choice_words<E>()), e);
+    return e;
+  }
+  template <class E>
+  E required_choice(const std::string& path) {
+    E e{};
+    parse_choice(required_string(path, choice_words<E>()), e);
+    return e;
+  }
   bool boolean(const std::string& path, bool fallback);
   std::optional<std::array<double, 2>> vec2(const std::string& path);
   std::array<double, 2> vec2(const std::string& path, std::array<double, 2> fallback);

@@ -55,7 +55,7 @@ std::string scene_fingerprint(const scene::Scene& sc) {
   parts.precision(17);
   for (const auto& p : sc.dem.particles)
     parts << p.x << ',' << p.y << ',' << p.radius << ',' << p.density << ',' << p.velocity[0] << ','
-          << p.velocity[1] << ',' << p.omega << ',' << p.motion << ';';
+          << p.velocity[1] << ',' << p.omega << ',' << scene::name(p.motion) << ';';
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, io::fnv1a64(parts.str()));
   j["particles_checksum"] = hex;

@@ -22,7 +22,7 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
   p.cs = uc.sound_speed();
   p.tau = sc.collision.lambda;
   p.nu_lattice = uc.nu_lattice();
-  if (sc.collision.model == "trt") p.tau_minus = 0.5 + sc.collision.magic / (sc.collision.lambda - 0.5);
+  if (sc.collision.model == scene::CollisionModel::trt) p.tau_minus = 0.5 + sc.collision.magic / (sc.collision.lambda - 0.5);
   auto consider = [&](double u, const std::string& from) {
     if (std::abs(u) > p.u_ref) {
       p.u_ref = std::abs(u);
@@ -34,7 +34,7 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
   const char* names[4] = {"left", "right", "bottom", "top"};
   for (int s = 0; s < 4; ++s) {
     const auto& b = sc.sides[s];
-    if (b.type == "moving_wall" || b.type == "velocity")
+    if (b.type == scene::SideType::moving_wall || b.type == scene::SideType::velocity)
       consider(std::hypot(b.velocity[0], b.velocity[1]), std::string("boundary.") + names[s] + ".velocity");
   }
   // Plane Poiseuille centre-line estimate u = g H^2 / (8 nu) across the walls (White 2006, eq. 3-34).
@@ -42,10 +42,10 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
   consider(std::abs(sc.acceleration[0]) * sc.domain.ly * sc.domain.ly / (8 * nu), "force.acceleration (Poiseuille estimate)");
   consider(std::abs(sc.acceleration[1]) * sc.domain.lx * sc.domain.lx / (8 * nu), "force.acceleration (Poiseuille estimate)");
   // Pressure-driven channel: u = (dP / L) H^2 / (8 rho0 nu).
-  if (sc.sides[0].type == "pressure" && sc.sides[1].type == "pressure")
+  if (sc.sides[0].type == scene::SideType::pressure && sc.sides[1].type == scene::SideType::pressure)
     consider(std::abs(sc.sides[0].pressure - sc.sides[1].pressure) / sc.domain.lx * sc.domain.ly * sc.domain.ly /
                  (8 * sc.fluid.rho0 * nu), "pressure drop left-right (Poiseuille estimate)");
-  if (sc.sides[2].type == "pressure" && sc.sides[3].type == "pressure")
+  if (sc.sides[2].type == scene::SideType::pressure && sc.sides[3].type == scene::SideType::pressure)
     consider(std::abs(sc.sides[2].pressure - sc.sides[3].pressure) / sc.domain.ly * sc.domain.lx * sc.domain.lx /
                  (8 * sc.fluid.rho0 * nu), "pressure drop bottom-top (Poiseuille estimate)");
   p.mach = p.u_ref / p.C;
@@ -69,10 +69,10 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
 std::unique_ptr<lb::Fluid> make_fluid(const scene::Scene& sc, const units::UnitConverter& uc) {
   const int nx = sc.domain.nx, ny = sc.domain.ny;
   std::unique_ptr<lb::CollideStream> sweep =
-      sc.collision.model == "trt" ? lb::make_trt_sweep(sc.collision.lambda, sc.collision.magic)
+      sc.collision.model == scene::CollisionModel::trt ? lb::make_trt_sweep(sc.collision.lambda, sc.collision.magic)
                                   : lb::make_bgk_sweep(sc.collision.lambda);
   std::vector<std::unique_ptr<lb::Boundary>> bcs;
-  const bool px = sc.sides[0].type == "periodic", py = sc.sides[2].type == "periodic";
+  const bool px = sc.sides[0].type == scene::SideType::periodic, py = sc.sides[2].type == scene::SideType::periodic;
   if (px || py) bcs.push_back(std::make_unique<lb::PeriodicBoundary>(px, py));
   const double gx = uc.acceleration_to_lattice(sc.acceleration[0]);
   const double gy = uc.acceleration_to_lattice(sc.acceleration[1]);
@@ -80,18 +80,24 @@ std::unique_ptr<lb::Fluid> make_fluid(const scene::Scene& sc, const units::UnitC
     const auto side = static_cast<lb::Side>(s);
     const auto& b = sc.sides[s];
     const double vx = uc.velocity_to_lattice(b.velocity[0]), vy = uc.velocity_to_lattice(b.velocity[1]);
-    if (b.type == "wall") {
+    switch (b.type) {
+    case scene::SideType::periodic:
+      break;  // the one PeriodicBoundary above
+    case scene::SideType::wall:
       bcs.push_back(std::make_unique<lb::WallBoundary>(side));
-    } else if (b.type == "moving_wall") {
+      break;
+    case scene::SideType::moving_wall:
       bcs.push_back(std::make_unique<lb::WallBoundary>(side, vx, vy));
-    } else if (b.type == "pressure") {
+      break;
+    case scene::SideType::pressure:
       bcs.push_back(std::make_unique<lb::ZouHeBoundary>(
           lb::ZouHeBoundary::pressure(side, uc.pressure_to_density(b.pressure))));
-    } else if (b.type == "velocity") {
+      break;
+    case scene::SideType::velocity: {
       const lb::Lattice lat(nx, ny);
       const lb::SideFrame fr(side, lat);
       std::vector<double> ux(fr.length, vx), uy(fr.length, vy);
-      if (b.profile == "parabolic")
+      if (b.profile == scene::Profile::parabolic)
         for (int k = 0; k < fr.length; ++k) {
           const double s01 = (k + 0.5) / fr.length;  // node position along the side / L
           const double shape = 4.0 * s01 * (1.0 - s01);  // 4 s (L - s) / L^2
@@ -99,6 +105,8 @@ std::unique_ptr<lb::Fluid> make_fluid(const scene::Scene& sc, const units::UnitC
           uy[k] *= shape;
         }
       bcs.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::velocity(side, ux, uy)));
+      break;
+    }
     }
   }
   auto fluid = std::make_unique<lb::Fluid>(nx, ny, std::move(sweep), std::move(bcs), gx, gy);

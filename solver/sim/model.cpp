@@ -32,7 +32,7 @@ Model::Model(const scene::Scene& sc, int threads) : scene_(sc) {
     opt.radius_factor = sc.coupling.radius_factor;
     opt.thickness = sc.coupling.thickness;
     opt.average_two_steps = sc.coupling.average_two_steps;
-    opt.bounce_back = sc.coupling.bounce_back == "bouzidi" ? coupling::BounceBack::bouzidi : coupling::BounceBack::simple;
+    opt.bounce_back = sc.coupling.bounce_back == scene::BounceBack::bouzidi ? coupling::BounceBack::bouzidi : coupling::BounceBack::simple;
     opt.force_dt = sc.dem.force_dt;
     const auto crit = engine_->critical_time_step();
     long n = long(sc.coupling.substeps);
@@ -64,7 +64,7 @@ void Model::build_engine(int threads) {
   m.restitution = d.restitution;
   m.local_damping = d.local_damping;
   dem::EngineOptions o;
-  o.mass_convention = d.mass_convention == "sphere" ? dem::MassConvention::sphere : dem::MassConvention::disk;
+  o.mass_convention = d.mass_convention == scene::MassConvention::sphere ? dem::MassConvention::sphere : dem::MassConvention::disk;
   o.thickness = d.thickness;
   o.dt_safety = d.safety;
   o.num_threads = threads;
@@ -80,12 +80,16 @@ void Model::build_engine(int threads) {
     dem::DiskSpec s;
     s.x = p.x, s.y = p.y, s.radius = p.radius, s.density = p.density;
     s.vx = p.velocity[0], s.vy = p.velocity[1], s.omega = p.omega;
-    s.motion = p.motion == "fixed" ? dem::Motion::fixed : p.motion == "imposed" ? dem::Motion::imposed : dem::Motion::free;
+    switch (p.motion) {
+      case scene::Motion::free: s.motion = dem::Motion::free; break;
+      case scene::Motion::fixed: s.motion = dem::Motion::fixed; break;
+      case scene::Motion::imposed: s.motion = dem::Motion::imposed; break;
+    }
     engine_->add_disk(s);
   }
   if (d.bond_at_start) {
     dem::BondOptions bo;
-    bo.gap_mode = d.bond_gap == "stress_free" ? dem::GapBond::stress_free : dem::GapBond::paper;
+    bo.gap_mode = d.bond_gap == scene::BondGap::stress_free ? dem::GapBond::stress_free : dem::GapBond::paper;
     bo.include_walls = d.bond_walls;
     const auto rep = engine_->bond_touching(d.bond_tolerance, bo);
     dem_info_["bonds_created"] = rep.created;
@@ -93,7 +97,7 @@ void Model::build_engine(int threads) {
   }
   const auto crit = engine_->critical_time_step();
   dem_info_["particles"] = engine_->size();
-  dem_info_["mass_convention"] = d.mass_convention;
+  dem_info_["mass_convention"] = scene::name(d.mass_convention);
   dem_info_["dt_crit"] = std::isfinite(crit.dt_crit) ? nlohmann::json(crit.dt_crit) : nlohmann::json(nullptr);
   dem_info_["dt_allowed"] = std::isfinite(crit.dt_allowed) ? nlohmann::json(crit.dt_allowed) : nlohmann::json(nullptr);
   if (!fluid_) {
@@ -120,7 +124,7 @@ void Model::build_engine(int threads) {
 void Model::check_initial_steps() const {
   const double f = dem::DivergenceLimits{}.max_step_displacement_ratio;
   for (const auto& p : scene_.dem.particles) {
-    if (p.motion != "free") continue;
+    if (p.motion != scene::Motion::free) continue;
     const double v = std::hypot(p.velocity[0], p.velocity[1]);
     if (v * dt_dem_ > f * p.radius)
       throw scene::SceneError(scene_.file, scene::particle_key(p, "velocity"),

@@ -55,7 +55,7 @@ TEST(Scene, ReadsAGoodSceneWithDefaults) {
   EXPECT_EQ(sc.domain.nx, 20);
   EXPECT_DOUBLE_EQ(sc.domain.h, 5e-5);
   EXPECT_DOUBLE_EQ(sc.fluid.rho0, 1000.0);
-  EXPECT_EQ(sc.sides[3].type, "moving_wall");
+  EXPECT_EQ(sc.sides[3].type, SideType::moving_wall);
   EXPECT_DOUBLE_EQ(sc.resolved["fluid"]["rho0"].get<double>(), 1000.0);
   EXPECT_EQ(sc.resolved["output"]["monitor_every"].get<long long>(), 100);
 }
@@ -65,7 +65,7 @@ TEST(Scene, OverridesReachAnyKey) {
                               {"collision.lambda=0.75", "collision.model=trt", "boundary.top.velocity=[0.02, 0]",
                                "output.vtk=false"});
   EXPECT_DOUBLE_EQ(sc.collision.lambda, 0.75);
-  EXPECT_EQ(sc.collision.model, "trt");
+  EXPECT_EQ(sc.collision.model, CollisionModel::trt);
   EXPECT_DOUBLE_EQ(sc.sides[3].velocity[0], 0.02);
   EXPECT_FALSE(sc.output.vtk);
 }

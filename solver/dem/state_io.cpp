@@ -18,6 +18,7 @@
 
 #include "dem/engine.hpp"
 #include "dem/format.hpp"
+#include "io/fnv1a.hpp"
 
 namespace lbde::dem {
 
@@ -41,17 +42,7 @@ constexpr std::uint64_t kMaxElements = std::uint64_t{1} << 34;  // far above any
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("dem: load_state: " + what); }
 
-// FNV-1a, 64 bit (Fowler, Noll, Vo): h = (h xor byte) * 1099511628211, offset basis 14695981039346656037
-struct Fnv1a {
-  std::uint64_t h = 14695981039346656037ull;
-  void add(const void* data, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 1099511628211ull;
-    }
-  }
-};
+using Fnv1a = io::Fnv1a64;  // the payload checksum (io/fnv1a.hpp)
 
 class Writer {
  public:

@@ -14,15 +14,6 @@ constexpr std::uint32_t kByteOrder = 0x01020304u;
 constexpr std::size_t kHeader = sizeof kMagic + 2 * sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
 }  // namespace
 
-std::uint64_t fnv1a64(const std::string& data) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : data) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 void write_checkpoint_file(const std::string& path, const std::string& payload) {
   AtomicFile f(path);
   auto& o = f.stream();

@@ -5,12 +5,12 @@
 #include <cstdint>
 #include <string>
 
+#include "io/fnv1a.hpp"  // fnv1a64, the checksum
+
 namespace lbde::io {
 
 inline constexpr std::uint32_t kCheckpointVersion = 4;  // 3: two-step steady check; 4: coupler timers per phase
 
-// FNV-1a 64 of `data` (Fowler, Noll, Vo): h = (h xor byte) * 1099511628211, basis 14695981039346656037.
-std::uint64_t fnv1a64(const std::string& data);
 
 void write_checkpoint_file(const std::string& path, const std::string& payload);
 // The payload of a checkpoint file; throws std::runtime_error with the reason (missing, not a

@@ -26,6 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/fnv1a.hpp"
 #include "scene/scene.hpp"
 #include "scene/scene_error.hpp"
 #include "sim/model.hpp"
@@ -77,13 +78,10 @@ void disk_momentum(const dem::Engine& e, long double& px, long double& py) {
   py = y.value();
 }
 
-// FNV-1a over the bytes of the final populations and disk states: equal hashes = bitwise equal runs.
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const void* data, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(data);
-    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
-  }
+// FNV-1a (io/fnv1a.hpp) over the bytes of the final populations and disk states: equal hashes =
+// bitwise equal runs.
+struct Fnv : io::Fnv1a64 {
+  using io::Fnv1a64::add;
   void add(double v) { add(&v, sizeof v); }
 };
 

@@ -5,6 +5,8 @@ add_library(lbde_dem STATIC
   contact_store.cpp
   critical_step.cpp
   engine.cpp
+  engine_divergence.cpp
+  engine_output.cpp
   integrator.cpp
   material.cpp
   parallel.cpp

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dem/format.hpp"
+#include "dem/engine_detail.hpp"
 #include "dem/parallel.hpp"
 
 namespace lbde::dem {
@@ -19,13 +19,10 @@ void require_finite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string("dem: ") + what + " must be finite");
 }
 
-// The same centre distance as the force pass (sqrt of the squared distance, not hypot), so
-// that a stress-free bond starts at exactly zero force.
-double centre_distance(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
-
-std::string fmt(double v) { return format_g6(v); }  // 6 significant digits
-
 }  // namespace
+
+using engine_detail::centre_distance;
+using engine_detail::fmt;
 
 Engine::Engine(const MaterialParams& material, const EngineOptions& options)
     : material_(material), opt_(options) {
@@ -358,81 +355,6 @@ void Engine::check_dt(double dt, bool force) {
   throw TimeStepTooLarge(m.str(), dt, dt_cache_.dt_crit, dt_cache_.dt_allowed);
 }
 
-Engine::Named Engine::name_disk(std::size_t i) const {
-  Named n;
-  n.index = static_cast<std::int64_t>(i);
-  n.x = p_.x[i];
-  n.y = p_.y[i];
-  n.text = "disk " + std::to_string(i) + " at (" + fmt(n.x) + ", " + fmt(n.y) + ") m";
-  return n;
-}
-
-Engine::Named Engine::name_contact(bool walls, std::size_t k) const {
-  const PairTable& t = walls ? wall_pairs_ : disk_pairs_;
-  const auto a = static_cast<std::size_t>(t.a[k]), b = static_cast<std::size_t>(t.b[k]);
-  Named n;
-  n.index = t.a[k];
-  n.other = t.b[k];
-  // contact point: middle of the overlap, as contacts() (the centre of disk a if there is no normal)
-  double nx = 0.0, ny = 0.0, delta = 0.0;
-  if (walls) {
-    nx = -walls_[b].nx;
-    ny = -walls_[b].ny;
-    delta = p_.radius[a] - walls_[b].signed_distance(p_.x[a], p_.y[a]);
-  } else {
-    const double dx = p_.x[b] - p_.x[a], dy = p_.y[b] - p_.y[a], dist = centre_distance(dx, dy);
-    if (dist > 0.0 && std::isfinite(dist)) {
-      nx = dx / dist;
-      ny = dy / dist;
-    }
-    delta = p_.radius[a] + p_.radius[b] - dist;
-  }
-  const double lever = p_.radius[a] - 0.5 * delta;  // middle of the overlap
-  n.x = p_.x[a] + lever * nx;
-  n.y = p_.y[a] + lever * ny;
-  if (!std::isfinite(n.x) || !std::isfinite(n.y)) {
-    n.x = p_.x[a];
-    n.y = p_.y[a];
-  }
-  n.text = (walls ? "contact of disk " + std::to_string(a) + " with wall " + std::to_string(b)
-                  : "contact of disks " + std::to_string(a) + " and " + std::to_string(b)) +
-           " at (" + fmt(n.x) + ", " + fmt(n.y) + ") m";
-  return n;
-}
-
-void Engine::diverged(const std::string& what, DivergenceError::Where where, const Named& obj,
-                      const std::string& quantity, double value, const std::string& hint) {
-  diverged_ = true;
-  if (!dt_cache_valid_) {
-    dt_cache_ = critical_time_step();
-    dt_cache_valid_ = true;
-  }
-  std::ostringstream m;
-  m << "dem: divergence at step " << steps_ << " (t = " << fmt(time_) << " s): " << what << "; " << quantity
-    << " = " << fmt(value) << ". " << hint << " Current dt = " << fmt(current_dt_) << " s, dt_crit = "
-    << fmt(dt_cache_.dt_crit) << " s: reduce dt below dt_crit (x safety " << fmt(opt_.dt_safety) << " = "
-    << fmt(dt_cache_.dt_allowed) << " s) if it is above.";
-  throw DivergenceError(m.str(), steps_, where, obj.index, obj.other, quantity, value, obj.text, obj.x, obj.y);
-}
-
-void Engine::check_pass(const PairPassResult& r, bool walls, const char* phase) {
-  const auto where = walls ? DivergenceError::Where::wall_contact : DivergenceError::Where::contact;
-  if (r.nonfinite_row >= 0) {
-    const auto k = static_cast<std::size_t>(r.nonfinite_row);
-    const Named c = name_contact(walls, k);
-    diverged(c.text + " has a non-finite force or coincident centres (" + phase + ")", where, c, "contact force",
-             out_.on_a((walls ? disk_pairs_.size() : 0) + k).fx,
-             "Disks overlapping completely or infinite velocities: the scheme is unstable or the initial positions are wrong.");
-  }
-  if (r.overlap_row >= 0) {
-    const Named c = name_contact(walls, static_cast<std::size_t>(r.overlap_row));
-    diverged(c.text + " overlaps beyond the limit, the deepest such contact (" + phase + ")", where, c,
-             "overlap / smaller radius", r.overlap_ratio,
-             "Contacts this deep mean disks pass through each other: too large dt or impact velocity, too soft "
-             "kn_over_d for the loads, or overlapping initial positions (limit: DivergenceLimits::max_overlap_ratio).");
-  }
-}
-
 void Engine::evaluate_loads(double dt, bool advance) {
   const bool dashpot = law_.two_zeta > 0.0;
   if (!advance && dashpot) {
@@ -549,64 +471,6 @@ void Engine::log_breaks() {
   scan(wall_pairs_, true);
 }
 
-double Engine::elastic_energy(const ContactView& v, double* normal, double* shear) const {
-  double en = 0.0, es = 0.0;
-  auto row = [&](const PairTable& t, std::size_t k, double delta, double d) {
-    const double kn = law_.kn_over_d * d, ks = law_.ks_over_kn * kn;
-    const double e = delta - t.delta0[k];
-    en += 0.5 * kn * e * e;                              // kn delta^2 / 2
-    if (ks > 0.0) es += t.fs[k] * t.fs[k] / (2.0 * ks);  // Fs^2 / (2 ks)
-  };
-  const PairTable& dp = *v.disk;
-  const PairTable& wp = *v.wall;
-  for (std::size_t k = 0; k < dp.size(); ++k) {
-    if (!(dp.flags[k] & cf::active)) continue;
-    const auto a = static_cast<std::size_t>(dp.a[k]), b = static_cast<std::size_t>(dp.b[k]);
-    const double R = p_.radius[a] + p_.radius[b];
-    row(dp, k, R - centre_distance(p_.x[b] - p_.x[a], p_.y[b] - p_.y[a]), R);
-  }
-  for (std::size_t k = 0; k < wp.size(); ++k) {
-    if (!(wp.flags[k] & cf::active)) continue;
-    const auto a = static_cast<std::size_t>(wp.a[k]);
-    const Wall& w = walls_[static_cast<std::size_t>(wp.b[k])];
-    row(wp, k, p_.radius[a] - w.signed_distance(p_.x[a], p_.y[a]), 2.0 * p_.radius[a]);
-  }
-  if (normal) *normal = en;
-  if (shear) *shear = es;
-  return en + es;
-}
-
-Engine::ContactView Engine::contact_view(ContactPreview& tmp) const {
-  if (!neighbours_dirty_ && !loads_stale_) return {&disk_pairs_, &wall_pairs_, &out_};
-  // The state was built or edited and not evaluated yet (before the first step, or after
-  // add_disk, set_position, ...): evaluate the contacts of the present state on copies, exactly as
-  // the next step() will (same merge, same law at fixed time), leaving the engine untouched.
-  if (neighbours_dirty_) {
-    CellList cells;
-    std::vector<std::uint64_t> cand;
-    BrokenRegistry discard;  // merge_pairs records dropped broken pairs; the engine's registry stays as it is
-    cells.disk_candidates(p_, skin(), workers_.get(), cand);
-    merge_pairs(disk_pairs_, cand, p_.motion, true, tmp.disk, discard);
-    cells.wall_candidates(p_, walls_, skin(), workers_.get(), cand);
-    merge_pairs(wall_pairs_, cand, p_.motion, false, tmp.wall, discard);
-  } else {
-    tmp.disk = disk_pairs_;
-    tmp.wall = wall_pairs_;
-  }
-  tmp.out.resize(tmp.disk.size() + tmp.wall.size());
-  PairPassSettings ps;
-  ps.dt = current_dt_;
-  ps.advance = false;
-  ps.dashpot = law_.two_zeta > 0.0;
-  ps.overlap_limit = opt_.divergence.max_overlap_ratio;
-  ps.workers = workers_.get();
-  std::vector<PairPassResult> scratch;
-  KickOnlyBlocks kicks;
-  disk_pair_forces(p_, tmp.disk, law_, ps, tmp.out, scratch, kicks);
-  wall_pair_forces(p_, walls_, tmp.wall, law_, ps, tmp.out, tmp.disk.size(), scratch, kicks);
-  return {&tmp.disk, &tmp.wall, &tmp.out};
-}
-
 void Engine::rebase_energy() {
   double kin = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -711,109 +575,6 @@ void Engine::run(long n, double dt, bool force) {
   in_session(workers_.get(), p_.size(), [&] {  // one session for all n steps
     for (long s = 0; s < n; ++s) advance(dt, force);
   });
-}
-
-// ---- output ---------------------------------------------------------------------------------
-
-Energies Engine::energies() const {
-  ContactPreview tmp;
-  const ContactView v = contact_view(tmp);
-  Energies e = acc_;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (!p_.is_free(i)) continue;
-    e.kinetic_translational += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);  // m v^2/2
-    e.kinetic_rotational += 0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];                    // I w^2/2
-  }
-  elastic_energy(v, &e.elastic_normal, &e.elastic_shear);
-  if (energy_stale_) e.reference = e.kinetic() + e.elastic() + e.dissipated() + e.removed - e.work();
-  e.balance_residual = e.kinetic() + e.elastic() + e.dissipated() + e.removed - e.work() - e.reference;
-  e.n_contacts = count_rows(v, cf::active);
-  e.n_bonds = count_rows(v, cf::bonded);
-  e.bonds_broken_tensile = broken_tensile_;
-  e.bonds_broken_shear = broken_shear_;
-  e.step = steps_;
-  e.time = time_;
-  return e;
-}
-
-std::vector<ContactInfo> Engine::contacts() const {
-  ContactPreview tmp;
-  const ContactView view = contact_view(tmp);
-  const PairTable& dp = *view.disk;
-  const PairTable& wp = *view.wall;
-  const ContactOutputs& out = *view.out;
-  std::vector<ContactInfo> v;
-  const std::size_t nd = dp.size();
-  for (std::size_t k = 0; k < nd; ++k) {
-    if (!(dp.flags[k] & cf::active)) continue;
-    const auto a = static_cast<std::size_t>(dp.a[k]), b = static_cast<std::size_t>(dp.b[k]);
-    ContactInfo c;
-    c.i = dp.a[k];
-    c.j = dp.b[k];
-    const double dx = p_.x[b] - p_.x[a], dy = p_.y[b] - p_.y[a], dist = centre_distance(dx, dy);
-    c.nx = dist > 0.0 ? dx / dist : 1.0;
-    c.ny = dist > 0.0 ? dy / dist : 0.0;
-    c.overlap = p_.radius[a] + p_.radius[b] - dist;
-    const double lever = p_.radius[a] - 0.5 * c.overlap;  // middle of the overlap
-    c.px = p_.x[a] + lever * c.nx;
-    c.py = p_.y[a] + lever * c.ny;
-    c.fn = -(out.on_a(k).fx * c.nx + out.on_a(k).fy * c.ny);  // force on i = -Fn n + Fs t
-    c.fs = out.on_a(k).fs;
-    c.bonded = dp.flags[k] & cf::bonded;
-    c.bond_broken = dp.flags[k] & cf::broken;
-    v.push_back(c);
-  }
-  for (std::size_t k = 0; k < wp.size(); ++k) {
-    if (!(wp.flags[k] & cf::active)) continue;
-    const auto a = static_cast<std::size_t>(wp.a[k]);
-    const Wall& w = walls_[static_cast<std::size_t>(wp.b[k])];
-    ContactInfo c;
-    c.i = wp.a[k];
-    c.wall = wp.b[k];
-    c.nx = -w.nx;
-    c.ny = -w.ny;
-    c.overlap = p_.radius[a] - w.signed_distance(p_.x[a], p_.y[a]);
-    const double lever = p_.radius[a] - 0.5 * c.overlap;
-    c.px = p_.x[a] + lever * c.nx;
-    c.py = p_.y[a] + lever * c.ny;
-    c.fn = -(out.on_a(nd + k).fx * c.nx + out.on_a(nd + k).fy * c.ny);
-    c.fs = out.on_a(nd + k).fs;
-    c.bonded = wp.flags[k] & cf::bonded;
-    c.bond_broken = wp.flags[k] & cf::broken;
-    v.push_back(c);
-  }
-  return v;
-}
-
-std::size_t Engine::count_rows(const ContactView& v, std::uint8_t flag) {
-  std::size_t n = 0;
-  for (auto f : v.disk->flags) n += (f & flag) ? 1 : 0;
-  for (auto f : v.wall->flags) n += (f & flag) ? 1 : 0;
-  return n;
-}
-
-std::size_t Engine::n_contacts() const {
-  ContactPreview tmp;
-  return count_rows(contact_view(tmp), cf::active);
-}
-
-std::size_t Engine::n_bonds() const {
-  ContactPreview tmp;
-  return count_rows(contact_view(tmp), cf::bonded);
-}
-
-std::vector<int> Engine::bond_counts() const {
-  ContactPreview tmp;
-  const ContactView v = contact_view(tmp);
-  std::vector<int> c(p_.size(), 0);
-  for (std::size_t k = 0; k < v.disk->size(); ++k)
-    if (v.disk->flags[k] & cf::bonded) {
-      ++c[static_cast<std::size_t>(v.disk->a[k])];
-      ++c[static_cast<std::size_t>(v.disk->b[k])];
-    }
-  for (std::size_t k = 0; k < v.wall->size(); ++k)
-    if (v.wall->flags[k] & cf::bonded) ++c[static_cast<std::size_t>(v.wall->a[k])];
-  return c;
 }
 
 EngineStats Engine::stats() const {

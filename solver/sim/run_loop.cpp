@@ -273,37 +273,51 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
   return !st.res.interrupted;
 }
 
+namespace {
+
+// The fields of a LoopState that a checkpoint keeps, in file order: one list, walked by the writer
+// and the reader alike (as dem/state_io.cpp walks the engine's), so that they cannot disagree.
+template <class IO, class S>
+void visit_loop_state(IO& io, S& st) {
+  io.flag(st.started), io.flag(st.main_done);
+  auto& res = st.res;
+  io.value(res.steps), io.value(res.time), io.value(res.wall_time_s), io.value(res.step_time_s), io.value(res.mlups);
+  io.value(res.steps_per_s), io.flag(res.converged), io.value(res.residual);
+  io.value(res.disk_speed_max), io.value(res.disk_fast_step), io.value(res.disk_fast_disk), io.value(res.period2);
+  for (auto* m : {&st.before, &st.prev1, &st.prev2}) io.fields(m->rho), io.fields(m->ux), io.fields(m->uy);
+  io.mean(st.mean);
+}
+
+struct LoopWriter {
+  io::BinWriter& w;
+  void flag(bool b) { w.put(std::uint8_t(b)); }
+  template <class T>
+  void value(const T& v) { w.put(v); }
+  void fields(const std::vector<double>& v) { w.vec(v); }
+  void mean(const FieldMean& m) { m.save_state(w); }
+};
+
+struct LoopReader {
+  io::BinReader& r;
+  const char* what = "the run-loop state";
+  void flag(bool& b) { b = r.get<std::uint8_t>(what) != 0; }
+  template <class T>
+  void value(T& v) { v = r.get<T>(what); }
+  void fields(std::vector<double>& v) { v = r.vec<double>(what); }
+  void mean(FieldMean& m) { m.load_state(r); }
+};
+
+}  // namespace
+
 void LoopState::save_state(io::BinWriter& w) const {
-  w.put(std::uint8_t(started)), w.put(std::uint8_t(main_done));
-  w.put(res.steps), w.put(res.time), w.put(res.wall_time_s), w.put(res.step_time_s), w.put(res.mlups);
-  w.put(res.steps_per_s), w.put(std::uint8_t(res.converged)), w.put(res.residual);
-  w.put(res.disk_speed_max), w.put(res.disk_fast_step), w.put(res.disk_fast_disk), w.put(res.period2);
-  w.vec(before.rho), w.vec(before.ux), w.vec(before.uy);
-  w.vec(prev1.rho), w.vec(prev1.ux), w.vec(prev1.uy), w.vec(prev2.rho), w.vec(prev2.ux), w.vec(prev2.uy);
-  mean.save_state(w);
+  LoopWriter io{w};
+  visit_loop_state(io, *this);
 }
 
 void LoopState::load_state(io::BinReader& r) {
-  const char* what = "the run-loop state";
-  started = r.get<std::uint8_t>(what) != 0;
-  main_done = r.get<std::uint8_t>(what) != 0;
-  res = RunResult{};
-  res.steps = r.get<long long>(what);
-  res.time = r.get<double>(what);
-  res.wall_time_s = r.get<double>(what);
-  res.step_time_s = r.get<double>(what);
-  res.mlups = r.get<double>(what);
-  res.steps_per_s = r.get<double>(what);
-  res.converged = r.get<std::uint8_t>(what) != 0;
-  res.residual = r.get<double>(what);
-  res.disk_speed_max = r.get<double>(what);
-  res.disk_fast_step = r.get<long long>(what);
-  res.disk_fast_disk = r.get<long long>(what);
-  res.period2 = r.get<double>(what);
-  before.rho = r.vec<double>(what), before.ux = r.vec<double>(what), before.uy = r.vec<double>(what);
-  prev1.rho = r.vec<double>(what), prev1.ux = r.vec<double>(what), prev1.uy = r.vec<double>(what);
-  prev2.rho = r.vec<double>(what), prev2.ux = r.vec<double>(what), prev2.uy = r.vec<double>(what);
-  mean.load_state(r);
+  res = RunResult{};  // what the list does not hold (interrupted) starts afresh
+  LoopReader io{r};
+  visit_loop_state(io, *this);
 }
 
 }  // namespace lbde::sim

@@ -107,7 +107,8 @@ int cmd_run(const CliArgs& args) {
   write_summary(args.out, summary);
 
   sim::LoopOptions opt;
-  opt.progress = !args.quiet && isatty(STDERR_FILENO);
+  using Progress = sim::LoopOptions::Progress;
+  opt.progress = args.quiet ? Progress::off : isatty(STDERR_FILENO) ? Progress::terminal : Progress::lines;
   opt.stop = &g_stop;
   opt.checkpoint_every = sc.output.checkpoint_every;
   opt.checkpoint_seconds = 60.0 * sc.output.checkpoint_minutes;

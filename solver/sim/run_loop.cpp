@@ -148,6 +148,36 @@ class CheckpointClock {
 
 bool stop_requested(const LoopOptions& opt) { return opt.stop && *opt.stop; }
 
+// The progress report of a phase (LoopOptions::progress): `phase` names it, steps count from 0 at
+// its start (or the run's, for the main phase) to `total`; `rate` is steps per second of stepping.
+class ProgressReport {
+ public:
+  ProgressReport(const LoopOptions& opt, const char* phase)
+      : mode_(opt.progress), every_(opt.progress == LoopOptions::Progress::terminal ? 1.0 : opt.progress_every_s),
+        phase_(phase), last_(Clock::now()) {}
+  bool due() const { return mode_ != LoopOptions::Progress::off && seconds_since(last_) > every_; }
+  void show(long long step, long long total, double t, double rate, const std::string& extra = "") {
+    last_ = Clock::now();
+    const double eta = rate > 0 ? double(total - step) / rate : 0.0;
+    const bool term = mode_ == LoopOptions::Progress::terminal;
+    std::fprintf(stderr, "%s%sstep %lld / %lld  t = %.4g s  %.1f steps/s  ETA %.0f s%s%s", term ? "\r" : "lbde: ", phase_,
+                 step, total, t, rate, eta, extra.c_str(), term ? "" : "\n");
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void end() {  // the terminal line is erased at the end of its phase
+    if (shown_ && mode_ == LoopOptions::Progress::terminal) std::fprintf(stderr, "\r%120s\r", "");
+    shown_ = false;
+  }
+
+ private:
+  LoopOptions::Progress mode_;
+  double every_;
+  const char* phase_;
+  Clock::time_point last_;
+  bool shown_ = false;
+};
+
 }  // namespace
 
 RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<std::unique_ptr<Reporter>>& reporters,
@@ -169,7 +199,6 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
 
   const auto t0 = Clock::now();
   const double wall0 = res.wall_time_s;
-  auto last_progress = t0;
   CheckpointClock ckpt(opt);
   auto checkpoint = [&] {
     res.wall_time_s = wall0 + seconds_since(t0);
@@ -188,6 +217,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     for (auto& r : reporters) r->observe(model, target == 0);
     st.started = true;
   }
+  ProgressReport progress(opt, "");
   while (model.steps() < target && !st.main_done) {
     const auto ts = Clock::now();
     try {
@@ -228,16 +258,12 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       last = true;
       for (auto& r : reporters) r->observe(model, true);
     }
-    if (opt.progress && seconds_since(last_progress) > 1.0) {
-      last_progress = Clock::now();
-      const double rate = double(s) / res.step_time_s;
-      std::fprintf(stderr, "\rstep %lld / %lld  t = %.4g s  %.1f steps/s  ETA %.0f s%s", s, target, model.time(), rate,
-                   double(target - s) / rate, check ? ("  residual " + std::to_string(res.residual)).c_str() : "");
-      std::fflush(stderr);
-    }
+    if (!last && progress.due())
+      progress.show(s, target, model.time(), double(s) / res.step_time_s,
+                    check ? "  residual " + std::to_string(res.residual) : "");
     if (last) break;
   }
-  if (opt.progress) std::fprintf(stderr, "\r%110s\r", "");
+  progress.end();
   if (!res.interrupted) st.main_done = true;
   res.wall_time_s = wall0 + seconds_since(t0);
   res.steps = model.steps();
@@ -254,11 +280,18 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
   const double wall0 = st.res.wall_time_s;
   CheckpointClock ckpt(opt);
   st.res.interrupted = false;
+  ProgressReport progress(opt, "output.mean_last: ");
+  double step_s = 0;  // time in this phase's steps (a resumed phase counts from the resume)
+  const long long count0 = st.mean.count();
   while (st.mean.count() < steps) {
+    const auto ts = Clock::now();
     model.step();
+    step_s += seconds_since(ts);
     if (opt.after_step) opt.after_step();
     st.mean.add(model);
     if (st.mean.count() == steps) break;
+    if (progress.due())
+      progress.show(st.mean.count(), steps, model.time(), step_s > 0 ? double(st.mean.count() - count0) / step_s : 0.0);
     const bool stopping = stop_requested(opt);
     if (ckpt.due(model.steps()) || (stopping && opt.checkpoint)) {
       st.res.wall_time_s = wall0 + seconds_since(t0);
@@ -269,6 +302,7 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
       break;
     }
   }
+  progress.end();
   st.res.wall_time_s = wall0 + seconds_since(t0);
   return !st.res.interrupted;
 }

@@ -59,7 +59,12 @@ struct LoopState {
 };
 
 struct LoopOptions {
-  bool progress = false;                            // a progress line on the terminal (stderr)
+  // Progress on stderr, both phases: off; terminal: one line rewritten (\r) every second; lines: a
+  // line every `progress_every_s` seconds (stderr not a terminal: a log); step, simulated time,
+  // steps/s and the estimated time left.
+  enum class Progress { off, terminal, lines };
+  Progress progress = Progress::off;
+  double progress_every_s = 10.0;
   const volatile std::sig_atomic_t* stop = nullptr;  // set (by a signal handler) to end the run cleanly
   // Checkpoints: every `checkpoint_every` steps and/or `checkpoint_seconds` of wall time (0: off), and
   // when a stop is requested; `checkpoint` writes one (the model and reporters are the loop's own).

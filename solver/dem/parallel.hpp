@@ -51,8 +51,8 @@ inline int effective_threads(int requested) {
 
 /// Calls body(block, begin, end) for every block of [0, n) on the calling thread, without entering
 /// the OpenMP runtime: an `if (false)` parallel region still costs a GOMP_parallel call with a
-/// one-thread team (allocated and freed per loop), measured at ~2 % of a 600-disk run (4+ loops
-/// per DE step). Same blocks, same results.
+/// one-thread team (allocated and freed per loop), several such loops per DE step. Same blocks,
+/// same results.
 template <class Body>
 void serial_blocks(std::size_t n, Body& body) {
   const std::size_t nb = block_count(n);

@@ -417,12 +417,11 @@ SweepTraffic sweep_traffic_in_place(const Lattice& lat) {
 }
 
 std::size_t streaming_threshold_bytes() {
-  // Eight times the last-level cache. Measured on the reference machine (AMD EPYC Zen 5, 2 cores of a
-  // shared host, 480 MiB L3 reported; lbde_bench size sweep 64^2 .. 4096^2, quiet, 2026-12-17):
-  // ordinary stores were faster at every size, 1 and 2 threads (2048^2 BGK: 155 against 135 MLUPS
-  // on one thread, 300 against 253 on two), because the streaming path's chunk buffer costs more
-  // than the write-allocate it saves there. Streaming stays selectable (StoreMode::streaming) and
-  // is chosen automatically only for lattices far beyond any cache.
+  // Eight times the last-level cache. On the reference machine (lbde_bench size sweep 64^2 .. 4096^2,
+  // 1 and 2 threads; the figures are in the performance report) ordinary stores were faster at every
+  // size, because the streaming path's chunk buffer costs more than the write-allocate it saves
+  // there. Streaming stays selectable (StoreMode::streaming) and is chosen automatically only for
+  // lattices far beyond any cache.
   static const std::size_t bytes = [] {
     long llc = -1;
 #ifdef _SC_LEVEL3_CACHE_SIZE

@@ -148,6 +148,36 @@ class CheckpointClock {
 
 bool stop_requested(const LoopOptions& opt) { return opt.stop && *opt.stop; }
 
+// The progress report of a phase (LoopOptions::progress): `phase` names it, steps count from 0 at
+// its start (or the run's, for the main phase) to `total`; `rate` is steps per second of stepping.
+class ProgressReport {
+ public:
+  ProgressReport(const LoopOptions& opt, const char* phase)
+      : mode_(opt.progress), every_(opt.progress == LoopOptions::Progress::terminal ? 1.0 : opt.progress_every_s),
+        phase_(phase), last_(Clock::now()) {}
+  bool due() const { return mode_ != LoopOptions::Progress::off && seconds_since(last_) > every_; }
+  void show(long long step, long long total, double t, double rate, const std::string& extra = "") {
+    last_ = Clock::now();
+    const double eta = rate > 0 ? double(total - step) / rate : 0.0;
+    const bool term = mode_ == LoopOptions::Progress::terminal;
+    std::fprintf(stderr, "%s%sstep %lld / %lld  t = %.4g s  %.1f steps/s  ETA %.0f s%s%s", term ? "\r" : "lbde: ", phase_,
+                 step, total, t, rate, eta, extra.c_str(), term ? "" : "\n");
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void end() {  // the terminal line is erased at the end of its phase
+    if (shown_ && mode_ == LoopOptions::Progress::terminal) std::fprintf(stderr, "\r%120s\r", "");
+    shown_ = false;
+  }
+
+ private:
+  LoopOptions::Progress mode_;
+  double every_;
+  const char* phase_;
+  Clock::time_point last_;
+  bool shown_ = false;
+};
+
 }  // namespace
 
 RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<std::unique_ptr<Reporter>>& reporters,
@@ -169,7 +199,6 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
 
   const auto t0 = Clock::now();
   const double wall0 = res.wall_time_s;
-  auto last_progress = t0;
   CheckpointClock ckpt(opt);
   auto checkpoint = [&] {
     res.wall_time_s = wall0 + seconds_since(t0);
@@ -188,6 +217,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     for (auto& r : reporters) r->observe(model, target == 0);
     st.started = true;
   }
+  ProgressReport progress(opt, "");
   while (model.steps() < target && !st.main_done) {
     const auto ts = Clock::now();
     try {
@@ -228,16 +258,12 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       last = true;
       for (auto& r : reporters) r->observe(model, true);
     }
-    if (opt.progress && seconds_since(last_progress) > 1.0) {
-      last_progress = Clock::now();
-      const double rate = double(s) / res.step_time_s;
-      std::fprintf(stderr, "\rstep %lld / %lld  t = %.4g s  %.1f steps/s  ETA %.0f s%s", s, target, model.time(), rate,
-                   double(target - s) / rate, check ? ("  residual " + std::to_string(res.residual)).c_str() : "");
-      std::fflush(stderr);
-    }
+    if (!last && progress.due())
+      progress.show(s, target, model.time(), double(s) / res.step_time_s,
+                    check ? "  residual " + std::to_string(res.residual) : "");
     if (last) break;
   }
-  if (opt.progress) std::fprintf(stderr, "\r%110s\r", "");
+  progress.end();
   if (!res.interrupted) st.main_done = true;
   res.wall_time_s = wall0 + seconds_since(t0);
   res.steps = model.steps();
@@ -254,11 +280,18 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
   const double wall0 = st.res.wall_time_s;
   CheckpointClock ckpt(opt);
   st.res.interrupted = false;
+  ProgressReport progress(opt, "output.mean_last: ");
+  double step_s = 0;  // time in this phase's steps (a resumed phase counts from the resume)
+  const long long count0 = st.mean.count();
   while (st.mean.count() < steps) {
+    const auto ts = Clock::now();
     model.step();
+    step_s += seconds_since(ts);
     if (opt.after_step) opt.after_step();
     st.mean.add(model);
     if (st.mean.count() == steps) break;
+    if (progress.due())
+      progress.show(st.mean.count(), steps, model.time(), step_s > 0 ? double(st.mean.count() - count0) / step_s : 0.0);
     const bool stopping = stop_requested(opt);
     if (ckpt.due(model.steps()) || (stopping && opt.checkpoint)) {
       st.res.wall_time_s = wall0 + seconds_since(t0);
@@ -269,41 +302,56 @@ bool run_mean_phase(Model& model, long long steps, const LoopOptions& opt, LoopS
       break;
     }
   }
+  progress.end();
   st.res.wall_time_s = wall0 + seconds_since(t0);
   return !st.res.interrupted;
 }
 
+namespace {
+
+// The fields of a LoopState that a checkpoint keeps, in file order: one list, walked by the writer
+// and the reader alike (as dem/state_io.cpp walks the engine's), so that they cannot disagree.
+template <class IO, class S>
+void visit_loop_state(IO& io, S& st) {
+  io.flag(st.started), io.flag(st.main_done);
+  auto& res = st.res;
+  io.value(res.steps), io.value(res.time), io.value(res.wall_time_s), io.value(res.step_time_s), io.value(res.mlups);
+  io.value(res.steps_per_s), io.flag(res.converged), io.value(res.residual);
+  io.value(res.disk_speed_max), io.value(res.disk_fast_step), io.value(res.disk_fast_disk), io.value(res.period2);
+  for (auto* m : {&st.before, &st.prev1, &st.prev2}) io.fields(m->rho), io.fields(m->ux), io.fields(m->uy);
+  io.mean(st.mean);
+}
+
+struct LoopWriter {
+  io::BinWriter& w;
+  void flag(bool b) { w.put(std::uint8_t(b)); }
+  template <class T>
+  void value(const T& v) { w.put(v); }
+  void fields(const std::vector<double>& v) { w.vec(v); }
+  void mean(const FieldMean& m) { m.save_state(w); }
+};
+
+struct LoopReader {
+  io::BinReader& r;
+  const char* what = "the run-loop state";
+  void flag(bool& b) { b = r.get<std::uint8_t>(what) != 0; }
+  template <class T>
+  void value(T& v) { v = r.get<T>(what); }
+  void fields(std::vector<double>& v) { v = r.vec<double>(what); }
+  void mean(FieldMean& m) { m.load_state(r); }
+};
+
+}  // namespace
+
 void LoopState::save_state(io::BinWriter& w) const {
-  w.put(std::uint8_t(started)), w.put(std::uint8_t(main_done));
-  w.put(res.steps), w.put(res.time), w.put(res.wall_time_s), w.put(res.step_time_s), w.put(res.mlups);
-  w.put(res.steps_per_s), w.put(std::uint8_t(res.converged)), w.put(res.residual);
-  w.put(res.disk_speed_max), w.put(res.disk_fast_step), w.put(res.disk_fast_disk), w.put(res.period2);
-  w.vec(before.rho), w.vec(before.ux), w.vec(before.uy);
-  w.vec(prev1.rho), w.vec(prev1.ux), w.vec(prev1.uy), w.vec(prev2.rho), w.vec(prev2.ux), w.vec(prev2.uy);
-  mean.save_state(w);
+  LoopWriter io{w};
+  visit_loop_state(io, *this);
 }
 
 void LoopState::load_state(io::BinReader& r) {
-  const char* what = "the run-loop state";
-  started = r.get<std::uint8_t>(what) != 0;
-  main_done = r.get<std::uint8_t>(what) != 0;
-  res = RunResult{};
-  res.steps = r.get<long long>(what);
-  res.time = r.get<double>(what);
-  res.wall_time_s = r.get<double>(what);
-  res.step_time_s = r.get<double>(what);
-  res.mlups = r.get<double>(what);
-  res.steps_per_s = r.get<double>(what);
-  res.converged = r.get<std::uint8_t>(what) != 0;
-  res.residual = r.get<double>(what);
-  res.disk_speed_max = r.get<double>(what);
-  res.disk_fast_step = r.get<long long>(what);
-  res.disk_fast_disk = r.get<long long>(what);
-  res.period2 = r.get<double>(what);
-  before.rho = r.vec<double>(what), before.ux = r.vec<double>(what), before.uy = r.vec<double>(what);
-  prev1.rho = r.vec<double>(what), prev1.ux = r.vec<double>(what), prev1.uy = r.vec<double>(what);
-  prev2.rho = r.vec<double>(what), prev2.ux = r.vec<double>(what), prev2.uy = r.vec<double>(what);
-  mean.load_state(r);
+  res = RunResult{};  // what the list does not hold (interrupted) starts afresh
+  LoopReader io{r};
+  visit_loop_state(io, *this);
 }
 
 }  // namespace lbde::sim

@@ -49,7 +49,7 @@ Modes
 lbde_bench is looked up next to lbde: Path(--lbde).parent / "bench" / "lbde_bench" (the build
 tree's layout: build/<preset>/solver/lbde and build/<preset>/solver/bench/lbde_bench), or taken
 from the environment variable LBDE_BENCH. The raw JSON is kept as lbde_bench.json in the report
-folder. Reproduce: build/perf/solver/bench/lbde_bench --json out.json (see solver/bench/README.md).
+folder. Reproduce: build/release/solver/bench/lbde_bench --json out.json (see solver/bench/README.md).
 """
 import json
 import os

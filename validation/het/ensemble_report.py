@@ -28,6 +28,7 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE / "workflow"))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
 import campaign as campaign_mod  # noqa: E402
+import het_baseline  # noqa: E402
 import report as single  # noqa: E402  (the harness-style rendering of the HET report)
 from analysis import ensemble, findings, rundata, stats  # noqa: E402
 from analysis.pipeline import analyse_run  # noqa: E402
@@ -579,6 +580,10 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     cfg = json.loads(a.config_json)
     result, pngs, blocks, found = build(a.work, cfg)
+    section = het_baseline.SECTION.get(str(cfg.get("mode")))
+    if section:  # the deterministic quantities per seed, baseline and now (case.py gates on them)
+        result["baseline"] = het_baseline.compare(a.work, campaign_mod.Campaign(cfg), section)
+        blocks = blocks + het_baseline.report_blocks(result["baseline"])
     folder = single.write(result, pngs, blocks, a.reports)
     for fd in found:
         print(f"[het] ({fd.key}) {fd.verdict.upper():15s} {fd.ci.text()} (criterion {fd.criterion.text()})")

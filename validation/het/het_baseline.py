@@ -19,6 +19,8 @@ sys.path.insert(0, str(HERE.parent.parent / "verification"))
 from harness import baseline as bl  # noqa: E402
 
 BASELINE = HERE / "baseline.json"
+# baseline section of each campaign configuration's mode (case.py --mode reduced runs "default")
+SECTION = {"default": "reduced", "smoke": "smoke", "full": "full"}
 COUNT = dict(sense="both", rel=0.0, abs=0.5)     # a count: any change
 EXACT = dict(sense="both", rel=1e-9, abs=0.0)    # a float the code determines to round-off
 
@@ -51,6 +53,26 @@ def figures(work: Path, camp) -> list:
                  bl.figure(f"{tag}: DE sub-steps per LB step", dem.get("substeps"), **COUNT),
                  bl.figure(f"{tag}: DE step [s]", dem.get("dt"), **EXACT)]
     return figs
+
+
+def report_blocks(cmp: dict) -> list:
+    """Blocks of the HET report (validation/het/report.py render): baseline and now of every figure."""
+    head = f"Regression baseline: the deterministic quantities per seed ({cmp.get('status')}, mode {cmp.get('mode')})"
+    if cmp.get("status") != "compared":
+        return [("h2", head), ("p", f"No committed baseline for this mode ({cmp.get('path')}).")]
+    def g(v, fmt=".10g"):
+        return "–" if v is None else format(v, fmt)
+    rows = [[e["name"], g(e.get("baseline")), g(e.get("now")), g(e.get("tolerance"), ".3g"), e["status"]]
+            for e in cmp.get("entries", [])]
+    counts = ", ".join(f"{n} {k}" for k, n in cmp.get("counts", {}).items())
+    return [("h2", head),
+            ("p", "Compared at round-off level with validation/het/baseline.json (het_baseline.py); a "
+                  f"regression fails the case. {counts}."),
+            ("table", ["figure", "baseline", "now", "tolerance", "status"], rows)]
+
+
+def compare(work: Path, camp, mode: str, path: Path = BASELINE) -> dict:
+    return bl.compare(figures(work, camp), path, mode)
 
 
 def check(work: Path, camp, mode: str, reports: Path, update: bool = False, path: Path = BASELINE) -> int:

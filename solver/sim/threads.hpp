@@ -31,7 +31,7 @@ namespace lbde::sim {
 /// every parallel loop are fixed), only the speed.
 class ThreadGovernor {
  public:
-  explicit ThreadGovernor(int max_threads, double period = 0.25);
+  explicit ThreadGovernor(int max_threads, double period = 0.1);
   /// The threads for the next steps; cheap except every `period` seconds (two small /proc reads).
   int poll();
   int current() const { return current_; }

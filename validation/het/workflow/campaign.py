@@ -76,11 +76,14 @@ class Campaign:
         fields_seeds = set(seeds[: int(cfg.get("fields_seeds", 0))])
         self.groups["main"] = [self.add(s, C, dP, T, "base", fields=s in fields_seeds)
                                for s in seeds for C in cohesions]
+        def ensemble_of(section: dict):
+            """A section's seeds, cohesions and T, each defaulting to the main ensemble's."""
+            return ([int(s) for s in section.get("seeds", seeds)],
+                    [float(c) for c in section.get("cohesions", cohesions)], float(section.get("T", T)))
+
         self.studies = {}
         for name, st in (cfg.get("studies") or {}).items():
-            s_seeds = [int(s) for s in st.get("seeds", seeds)]
-            s_coh = [float(c) for c in st.get("cohesions", cohesions)]
-            s_T = float(st.get("T", T))
+            s_seeds, s_coh, s_T = ensemble_of(st)
             levels = []
             for lv in st["levels"]:
                 tags = [self.add(s, C, dP, s_T, lv["variant"]) for s in s_seeds for C in s_coh]
@@ -91,9 +94,7 @@ class Campaign:
         self.grid = None
         if cfg.get("grid"):
             g = cfg["grid"]
-            g_seeds = [int(s) for s in g.get("seeds", seeds)]
-            g_coh = [float(c) for c in g.get("cohesions", cohesions)]
-            g_T = float(g.get("T", T))
+            g_seeds, g_coh, g_T = ensemble_of(g)
             self.grid = {"levels": []}
             for lv in g["levels"]:  # a level may run a shorter T (a fine lattice over the first seconds)
                 tags = [self.add(s, C, dP, float(lv.get("T", g_T)), lv["variant"]) for s in g_seeds for C in g_coh]
@@ -102,9 +103,7 @@ class Campaign:
         self.regime = None
         if cfg.get("regime"):
             r = cfg["regime"]
-            r_seeds = [int(s) for s in r.get("seeds", seeds)]
-            r_coh = [float(c) for c in r.get("cohesions", cohesions)]
-            r_T = float(r.get("T", T))
+            r_seeds, r_coh, r_T = ensemble_of(r)
             self.regime = {"dP": [float(x) for x in r["dP"]],
                            "tags": [self.add(s, C, float(p), r_T, "base") for s in r_seeds for C in r_coh
                                     for p in r["dP"]]}

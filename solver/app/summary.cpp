@@ -52,6 +52,7 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
                            {"period2_amplitude", r.period2 >= 0 ? nlohmann::json(r.period2) : nlohmann::json(nullptr)}};
   }
   add_disk_speed(j, r, model);
+  if (model.scene().run.stop_when_empty) j["emptied"] = model.emptied();  // the run ended with no free disk left
   if (const auto* e = model.engine()) {
     const long long de_steps = e->step_count();
     j["dem_steps"] = de_steps;

@@ -125,6 +125,10 @@ const std::vector<KeySpec>& key_registry() {
       {"run.max_steps", "integer", "-", "10000000",
        "Step limit of a steady run; reaching it ends the run with converged = false."},
       {"run.divergence_every", "integer", "-", "200", "Steps between two scans for non-finite or runaway states."},
+      {"run.stop_when_empty", "bool", "-", "false",
+       "End the run at the first step after which no free disk is left (each left through a [[sinks]] "
+       "region, or none was free): nothing can change in the particles any more. The outputs end with that "
+       "step's state; summary.json says emptied = true and the time. Scenes with a [dem] table only."},
       {"run.threads", "integer", "-", "0",
        "Threads of every parallel part of the run (lattice sweep, disk links, DE engine). Order: "
        "`--threads N`, else this key, else OMP_NUM_THREADS, else the CPUs the process may use (0 here: "

@@ -48,6 +48,7 @@ struct RunSpec {
   long long max_steps = 10000000;
   int threads = 0;
   long long divergence_every = 200;
+  bool stop_when_empty = false;  // end the run once no free disk is left (scenes with discrete elements)
 };
 
 struct OutputSpec {

@@ -192,6 +192,7 @@ void read_run(TomlReader& r, RunSpec& run) {
   run.threads = int(th);
   run.divergence_every = r.integer("run.divergence_every", 200);
   r.require(run.divergence_every >= 1, "run.divergence_every", "must be >= 1");
+  run.stop_when_empty = r.boolean("run.stop_when_empty", false);
 }
 
 void read_output(TomlReader& r, OutputSpec& o) {
@@ -263,6 +264,8 @@ Scene load_scene_table(toml::table root, const std::string& file, const std::vec
   read_run(r, sc.run);
   if (!sc.has_fluid)
     r.require(sc.run.mode != RunSpec::Mode::Steady, "run.steady_tol", "a DEM-only scene has no steady-state test; give run.steps or run.time");
+  if (!sc.dem.present)
+    r.require(!sc.run.stop_when_empty, "run.stop_when_empty", "the scene has no [dem] table: no disk can leave it");
   read_output(r, sc.output);
   r.finish();
   sc.resolved = r.resolved();

@@ -143,6 +143,13 @@ void Model::check_initial_steps() const {
   }
 }
 
+std::size_t Model::free_disks() const {
+  std::size_t n = 0;
+  if (engine_)
+    for (std::size_t i = 0; i < engine_->size(); ++i) n += engine_->motion(i) == dem::Motion::free;
+  return n;
+}
+
 void Model::apply_sinks() {
   const auto& sinks = scene_.dem.sinks;
   const auto x = engine_->x(), y = engine_->y(), m = engine_->mass();

@@ -50,6 +50,10 @@ class Model {
   };
   const std::vector<Removal>& removals() const { return removals_; }
   double removed_mass() const { return removed_mass_; }
+  // Free disks left (0 without discrete elements): run.stop_when_empty ends the run at 0.
+  std::size_t free_disks() const;
+  // run.stop_when_empty holds now: the scene asks for it and no free disk is left.
+  bool emptied() const { return scene_.run.stop_when_empty && engine_ && free_disks() == 0; }
 
   // Exact state for checkpoint/restart (model_state_io.cpp): the step count, the removals, and the
   // fluid, engine and coupler states. load_state needs a model built from the same scene; it throws

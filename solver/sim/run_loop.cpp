@@ -239,6 +239,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     bool last = s == target;
     if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);
     check_disks(model, res);  // every step: O(disks), negligible against the LB step
+    if (model.emptied()) last = true;  // run.stop_when_empty: no free disk left, nothing can move any more
     if (check && s % check == 0) {
       model.fluid()->fields(now);
       res.residual = steady_residual(now, st.prev1, st.prev2, st.before, res.period2);

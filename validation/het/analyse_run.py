@@ -102,8 +102,10 @@ def analyse(run_dir: Path) -> dict:
     out["bonds_broken"] = int(ts["bonds_broken"][-1]) if "bonds_broken" in ts and t.size else None
     out["bonds_created"] = (summary.get("dem") or {}).get("bonds_created")
     mach = SQRT3 * np.asarray(ts.get("max_mach", np.zeros_like(t)), dtype=float)
-    out["max_mach"] = float(np.max(mach)) if mach.size else None
-    out["mach_end"] = float(mach[-1]) if mach.size else None
+    simulated = np.isfinite(mach)  # NaN where an emptied run's record was continued (rundata)
+    out["max_mach"] = float(np.max(mach[simulated])) if simulated.any() else None
+    out["mach_end"] = float(mach[simulated][-1]) if simulated.any() else None
+    out["emptied_at"] = float(summary["time"]) if summary.get("emptied") else None
     grid = np.linspace(0.0, out["T"], GRID_POINTS)
     inside = grid <= t_end + 1e-12
     fr_grid = np.where(inside, np.interp(grid, t, frac) if t.size else 0.0, np.nan)

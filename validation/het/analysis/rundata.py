@@ -10,6 +10,12 @@ Files read:
     particles_series.csv   step, time, id, x, y, vx, vy, omega, motion (3 = removed)
     particles_final.csv    id, x, y, radius, ..., bonds, motion (radii per id)
     fields_<step>.csv      x, y, ux, uy, rho, p, solid (SI), and fields_final.csv (optional, figures)
+
+A run that `lbde run` ended because no free disk was left (run.stop_when_empty; summary.json
+"emptied": true) before the time T of het_meta.json has a timeseries continued to T at its own
+output interval (continue_emptied): the particle columns keep their last values (nothing is left to
+erode or to break), the flow columns are NaN (not simulated). The analysis then reads such a run as
+one that ran to T.
 """
 from __future__ import annotations
 
@@ -112,6 +118,32 @@ def _snapshots(ps: dict, radius_by_id: np.ndarray) -> list:
     return out
 
 
+# timeseries columns that cannot change once no free disk is left (the others are flow quantities)
+PARTICLE_COLUMNS = ("removed_mass", "removed_count", "bonds", "bonds_broken", "particles_active")
+
+
+def continue_emptied(ts: dict, summary: dict, T: float) -> dict:
+    """The timeseries of a run that stopped emptied (see the module docstring), continued to T."""
+    steps = np.asarray(ts["step"], dtype=float)
+    dt = float(summary.get("dt") or 0.0)
+    if not summary.get("emptied") or steps.size < 2 or not dt > 0:
+        return ts
+    every = steps[-1] - steps[-2]
+    target = round(T / dt)
+    if not every > 0 or steps[-1] >= target:
+        return ts
+    extra = np.arange(steps[-1] + every, target + 0.5, every)
+    if extra.size == 0 or extra[-1] < target:
+        extra = np.r_[extra, float(target)]
+    out = {}
+    for k, v in ts.items():
+        v = np.asarray(v, dtype=float)
+        fill = (extra if k == "step" else extra * dt if k == "time"
+                else np.full(extra.size, v[-1] if k in PARTICLE_COLUMNS else np.nan))
+        out[k] = np.r_[v, fill]
+    return out
+
+
 def load_run(path, need_snapshots: bool = True, allow_diverged: bool = False) -> Run:
     """Read every file of a run directory the HET analysis uses; RunDataError names what is missing.
     allow_diverged: a run the solver stopped as diverged (summary status "diverged") has no final
@@ -129,6 +161,8 @@ def load_run(path, need_snapshots: bool = True, allow_diverged: bool = False) ->
         raise RunDataError(f"{path / 'het_meta.json'}: missing key(s) {missing}")
     ts = read_csv(path / "timeseries.csv")
     _need(ts, ("step", "time", "removed_mass"), path / "timeseries.csv")
+    if "T" in meta:
+        ts = continue_emptied(ts, summary, float(meta["T"]))
     removed = read_csv(path / "removed.csv") if (path / "removed.csv").is_file() else None
     if allow_diverged and summary.get("status") == "diverged" and not (path / "particles_final.csv").is_file():
         return Run(path, meta, summary, ts, removed, np.zeros(0), [], [])

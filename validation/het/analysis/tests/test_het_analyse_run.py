@@ -47,3 +47,42 @@ def test_ensemble_of_synthetic_runs_judges_the_delay(tmp_path):
     b = e.finding_b()
     assert b.ci.value > 0.5 and b.verdict in (stats.REPRODUCED, stats.UNDECIDED)
     assert math.isfinite(e.quantity("t25", 0.25)["mean"])
+
+
+def _cut_as_emptied(src, dst, t_cut):
+    """A copy of run src as `lbde run` with run.stop_when_empty would leave it had its last free grain
+    left at t_cut: every record ends there, summary.json says emptied."""
+    import shutil
+    shutil.copytree(src, dst)
+    for name in ("timeseries.csv", "particles_series.csv"):
+        lines = (dst / name).read_text().splitlines()
+        col = lines[0].split(",").index("time")
+        (dst / name).write_text("\n".join([lines[0]] + [ln for ln in lines[1:]
+                                                        if float(ln.split(",")[col]) <= t_cut + 1e-12]) + "\n")
+    s = json.loads((dst / "summary.json").read_text())
+    s.update(emptied=True, time=t_cut, steps=int(round(t_cut / s["dt"])))
+    (dst / "summary.json").write_text(json.dumps(s))
+    return dst
+
+
+def test_emptied_run_reads_as_the_run_to_T(tmp_path):
+    """A run stopped as emptied (run.stop_when_empty) gives every erosion quantity of the same run
+    carried on to T: Me stays at its value once nothing is left to erode (rundata.continue_emptied)."""
+    full_dir = make_fake_run(tmp_path / "full", t_end=3.0, k_d=400.0)
+    m = json.loads((full_dir / "het_meta.json").read_text())
+    m.update(T=3.0, seed=7, tag="full")
+    (full_dir / "het_meta.json").write_text(json.dumps(m))
+    rem = (full_dir / "removed.csv").read_text().splitlines()
+    t_last = float(rem[-1].split(",")[1])  # the last grain the flow takes
+    assert t_last < 2.0
+    cut_dir = _cut_as_emptied(full_dir, tmp_path / "cut", t_last + 0.1)
+    full, cut = analyse_run.analyse(full_dir), analyse_run.analyse(cut_dir)
+    assert cut["emptied_at"] == pytest.approx(t_last + 0.1) and full["emptied_at"] is None
+    assert cut["t_end"] == full["t_end"] == pytest.approx(3.0)
+    for key in ("t25", "t50"):
+        assert cut[key] == full[key]
+    for key in ("final_fraction", "peak_rate", "end_rate_ratio", "window"):
+        assert cut[key] == pytest.approx(full[key], rel=1e-12, abs=1e-15), key
+    assert cut["series"]["fraction"] == full["series"]["fraction"]
+    assert cut["max_mach"] == full["max_mach"]  # the flow columns count where they were simulated only
+    json.dumps(cut, allow_nan=False)

@@ -5,6 +5,7 @@
 #include <istream>
 #include <ostream>
 #include <stdexcept>
+#include <vector>
 
 #include "lb/equilibrium.hpp"
 
@@ -198,6 +199,19 @@ Moments Fluid::node(int i, int j) const {
   return moments(f, rho * gx_, rho * gy_);
 }
 
+void Fluid::row_moments(int j, Moments* out) const {
+  const std::size_t p0 = lat_.index(0, j);
+  const double* f[D2Q9::Q];
+  for (int k = 0; k < D2Q9::Q; ++k) f[k] = pop_.cur_base() + slot(k, p0);  // a row in either layout
+  for (int i = 0; i < lat_.nx(); ++i) {
+    double fi[D2Q9::Q];
+    for (int k = 0; k < D2Q9::Q; ++k) fi[k] = f[k][i];
+    double rho = 0;
+    for (double v : fi) rho += v;
+    out[i] = moments(fi, rho * gx_, rho * gy_);  // as node(i, j)
+  }
+}
+
 long long Fluid::first_unbounded(double u_limit, const std::int32_t* skip) const {
   const int nx = lat_.nx(), ny = lat_.ny();
   const double u2 = u_limit * u_limit;
@@ -235,26 +249,33 @@ void Fluid::fields(MacroFields& out) const {
   out.rho.resize(lat_.cells());
   out.ux.resize(lat_.cells());
   out.uy.resize(lat_.cells());
-#pragma omp parallel for schedule(static) if (lat_.cells() >= 16384)
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const Moments m = node(i, j);
-      const std::size_t c = std::size_t(i) + std::size_t(nx) * j;
-      out.rho[c] = m.rho;
-      out.ux[c] = m.ux;
-      out.uy[c] = m.uy;
+#pragma omp parallel if (lat_.cells() >= 16384)
+  {
+    std::vector<Moments> row(static_cast<std::size_t>(nx));
+#pragma omp for schedule(static)
+    for (int j = 0; j < ny; ++j) {
+      row_moments(j, row.data());
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = std::size_t(i) + std::size_t(nx) * j;
+        out.rho[c] = row[std::size_t(i)].rho;
+        out.ux[c] = row[std::size_t(i)].ux;
+        out.uy[c] = row[std::size_t(i)].uy;
+      }
     }
+  }
 }
 
 void Fluid::totals(double& mass, double& jx, double& jy) const {
   mass = jx = jy = 0.0;
-  for (int j = 0; j < lat_.ny(); ++j)
-    for (int i = 0; i < lat_.nx(); ++i) {
-      const Moments m = node(i, j);
+  std::vector<Moments> row(static_cast<std::size_t>(lat_.nx()));
+  for (int j = 0; j < lat_.ny(); ++j) {
+    row_moments(j, row.data());
+    for (const Moments& m : row) {
       mass += m.rho;
       jx += m.rho * m.ux;
       jy += m.rho * m.uy;
     }
+  }
 }
 
 }  // namespace lbde::lb

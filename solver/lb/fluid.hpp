@@ -67,6 +67,9 @@ class Fluid {
 
   // Moments of node (i, j), with the Guo half-force shift.
   Moments node(int i, int j) const;
+  // node(i, j) for every node of row j into out[0, nx): the same operations in the same order (the
+  // same bits), one pass over the row's nine runs of populations instead of a call per node.
+  void row_moments(int j, Moments* out) const;
   // The post-stream populations of node (i, j) (in either layout of the AA pattern).
   void populations(int i, int j, double f[D2Q9::Q]) const;
   void fields(MacroFields& out) const;

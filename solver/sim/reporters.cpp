@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "io/particle_snapshot.hpp"
 #include "sim/snapshot.hpp"
@@ -15,10 +16,12 @@ Monitors monitors(const Model& model) {
   const coupling::SolidMap* map = model.coupler() ? &model.coupler()->solid_map() : nullptr;
   double mass = 0, jx = 0, jy = 0, ke = 0, umax2 = 0;
   const auto& lat = fluid.lattice();
-  for (int j = 0; j < lat.ny(); ++j)
+  std::vector<lb::Moments> row(static_cast<std::size_t>(lat.nx()));
+  for (int j = 0; j < lat.ny(); ++j) {
+    fluid.row_moments(j, row.data());
     for (int i = 0; i < lat.nx(); ++i) {
       if (map && map->solid(i, j)) continue;
-      const lb::Moments q = fluid.node(i, j);
+      const lb::Moments& q = row[std::size_t(i)];
       const double u2 = q.ux * q.ux + q.uy * q.uy;
       mass += q.rho;
       jx += q.rho * q.ux;
@@ -26,6 +29,7 @@ Monitors monitors(const Model& model) {
       ke += 0.5 * q.rho * u2;
       if (!(u2 <= umax2)) umax2 = u2;  // NaN propagates
     }
+  }
   m.finite = std::isfinite(mass) && std::isfinite(jx) && std::isfinite(jy) && std::isfinite(umax2);
   const double C = uc.lattice_speed();
   m.mass = uc.mass_per_depth_to_si(mass);

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <sstream>
+#include <vector>
 
 #include "fluid_fixtures.hpp"
 
@@ -61,4 +62,21 @@ TEST(FluidState, DamagedStateIsRefused) {
   Fluid other(10, 12, make_bgk_sweep(0.8), test::boundaries(std::make_unique<PeriodicBoundary>(true, true)));
   std::stringstream again(full);
   EXPECT_THROW(other.load_state(again), std::runtime_error);
+}
+
+// row_moments (the monitors' and fields' one pass per row) gives node(i, j)'s bits in either layout
+// of the in-place storage (after an odd and after an even number of steps), with a body force.
+TEST(FluidState, RowMomentsAreNodeMomentsBitwise) {
+  auto f = channel();
+  for (int steps : {37, 38}) {
+    while (f->steps() < steps) f->step();
+    std::vector<Moments> row(static_cast<std::size_t>(f->lattice().nx()));
+    for (int j = 0; j < f->lattice().ny(); ++j) {
+      f->row_moments(j, row.data());
+      for (int i = 0; i < f->lattice().nx(); ++i) {
+        const Moments m = f->node(i, j);
+        ASSERT_EQ(std::memcmp(&m, &row[std::size_t(i)], sizeof m), 0) << "node " << i << "," << j << " step " << steps;
+      }
+    }
+  }
 }

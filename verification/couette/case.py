@@ -39,11 +39,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "couette"
 TITLE = "Plane Couette flow: steady profile and start-up from rest"
 SCENE_STEADY = HERE / "couette_steady.toml"
 SCENE_STARTUP = HERE / "couette_startup.toml"
@@ -66,6 +65,7 @@ REFERENCE = {
               "Theoretical and Computational Fluid Dynamics, 2nd ed. (2011), unsteady Couette "
               "flow; Ginzburg & d'Humieres, PRE 68, 066614 (2003) (bounce-back accuracy)",
 }
+CASE = Case("couette", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def steady_ux(y, u_wall, height):
@@ -91,19 +91,19 @@ def startup_steps(tau, n, lam) -> int:
     return int(round(steps))
 
 
-def body(args):
+def body(case):
     sc = runner.read_scene(SCENE_STEADY)
     height, nu = sc["domain"]["ly"], sc["fluid"]["nu"]
     u_wall = sc["boundary"]["top"]["velocity"][0]
     lam_startup = runner.read_scene(SCENE_STARTUP)["collision"]["lambda"]
-    ns = RESOLUTIONS[args.mode]
+    ns = RESOLUTIONS[case.mode]
     variants, thr, conv, work = [], [], [], []
     not_converged, keep = 0, {}
 
     for lam in STEADY_LAMBDAS:
         label = f"steady, BGK lambda = {lam:g}"
-        runs = [runner.run_scene(args.lbde, SCENE_STEADY, args.work / f"steady_{lam:g}" / f"N{n}",
-                                 {"domain.ny": n, "collision.lambda": lam}, threads=args.threads)
+        runs = [runner.run_scene(case.lbde, SCENE_STEADY, case.work / f"steady_{lam:g}" / f"N{n}",
+                                 {"domain.ny": n, "collision.lambda": lam}, threads=case.threads)
                 for n in ns]
         errors = [analysis.rel_l2(r.fields.ux, steady_ux(r.fields.y, u_wall, height)) for r in runs]
         extras = [{"mach": r.lattice.get("mach"), "converged": bool(r.summary.get("converged"))}
@@ -119,9 +119,9 @@ def body(args):
 
     for tau in STARTUP_TIMES:
         label = f"start-up, t nu/H^2 = {tau:g}"
-        runs = [runner.run_scene(args.lbde, SCENE_STARTUP, args.work / f"startup_{tau:g}" / f"N{n}",
+        runs = [runner.run_scene(case.lbde, SCENE_STARTUP, case.work / f"startup_{tau:g}" / f"N{n}",
                                  {"domain.ny": n, "run.steps": startup_steps(tau, n, lam_startup)},
-                                 threads=args.threads) for n in ns]
+                                 threads=case.threads) for n in ns]
         errors, extras = [], []
         for r in runs:
             t = r.summary["time"]
@@ -135,8 +135,6 @@ def body(args):
         work.append({"label": label, "error": errors, "wall": [r.summary["wall_time_s"] for r in runs]})
         keep[("startup", tau)] = runs
     thr.append(th.equal_to("steady runs that did not reach steady_tol", not_converged, 0))
-
-    pngs, figs = {}, []
     k = 1 if len(ns) > 1 else 0
     y_fine = np.linspace(0.0, height, 201)
     num, ana = [], [{"label": "steady U y/H", "x": y_fine * 1e3,
@@ -151,18 +149,18 @@ def body(args):
                     "y": startup_ux(y_fine, t, u_wall, height, nu) * 1e3})
         num.append({"label": f"LB, t nu/H^2 = {t * nu / height**2:.3g}, N = {ns[k]}",
                     "x": r.fields.y[:, 0] * 1e3, "y": r.fields.ux[:, 0] * 1e3})
-    pngs["profile.png"] = figures.png_bytes(figures.profile_figure(
-        num, ana, "y [mm]", "u_x [mm/s]", "Couette profiles: start-up and steady"))
-    figs.append({"file": "profile.png", "caption": f"Numerical u_x (markers, N = {ns[k]}) against "
+    case.add_figure("profile.png", figures.profile_figure(
+        num, ana, "y [mm]", "u_x [mm/s]", "Couette profiles: start-up and steady"),
+                    f"Numerical u_x (markers, N = {ns[k]}) against "
                  "the start-up Fourier series at the three times and the steady linear profile "
-                 "(lines)."})
-    pngs["convergence.png"] = figures.png_bytes(figures.convergence_figure(conv))
-    figs.append({"file": "convergence.png", "caption": "Relative L2 error against N = H/h (log-log); "
+                 "(lines).")
+    case.add_figure("convergence.png", figures.convergence_figure(conv),
+                    "Relative L2 error against N = H/h (log-log); "
                  "start-up curves with their least-squares slope under diffusive scaling, steady "
-                 "curves at round-off level."})
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(work))
-    figs.append({"file": "work_precision.png", "caption": "Work-precision: relative L2 error "
-                 "against solver wall time, one line per variant."})
+                 "curves at round-off level.")
+    case.add_figure("work_precision.png", figures.work_precision_figure(work),
+                    "Work-precision: relative L2 error "
+                 "against solver wall time, one line per variant.")
 
     params = {"H (gap)": f"{height:g} m", "L (periodic length)": f"{sc['domain']['lx']:g} m",
               "nu": f"{nu:g} m^2/s", "rho0": f"{sc['fluid']['rho0']:g} kg/m^3",
@@ -178,9 +176,8 @@ def body(args):
         "solver reports. The impulsive start makes the solution singular at (y = H, t = 0); the "
         "observed order is reported as measured.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -51,11 +51,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import cli, figures, report  # noqa: E402
+from harness import Case, figures, report  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "coupling_conservation"
 TITLE = "Coupling conservation: exact momentum exchange, momentum and mass budgets, determinism, throughput"
 FIXED = HERE / "fixed_disks.toml"
 FREE = HERE / "free_disks.toml"
@@ -85,6 +84,7 @@ REFERENCE = {
     "source": "Ladd, J. Fluid Mech. 271 (1994) 285 (momentum exchange, moving bounce-back); Aidun, Lu & "
               "Ding, J. Fluid Mech. 373 (1998) 287 (covered/uncovered nodes); paper sections 2.2-2.3",
 }
+CASE = Case("coupling_conservation", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def probe_path(lbde: Path) -> Path:
@@ -123,11 +123,10 @@ def generate_disks(path, n, seed=7, lo=10.0e-3, hi=30.0e-3, rmin=0.3e-3, rmax=0.
     return disks
 
 
-def body(args):
-    exe = probe_path(args.lbde)
-    threads = args.threads or 1
+def body(case):
+    exe = probe_path(case.lbde)
+    threads = case.threads or 1
     variants, thr, notes = [], [], []
-    pngs, figs = {}, []
 
     # (a) fixed disks: per-step exactness -------------------------------------------------------
     fixed = {s: probe(exe, FIXED, 200, 1, {"coupling.bounce_back": s}, threads) for s, _ in SCHEMES}
@@ -157,19 +156,19 @@ def body(args):
     ax.set_xlabel("LB step [-]")
     ax.set_ylabel("|momentum residual| [lattice units]")
     ax.legend(fontsize=7)
-    pngs["step_balance.png"] = figures.png_bytes(fig)
-    figs.append({"file": "step_balance.png", "caption": "(a) Per LB step: |fluid momentum lost - impulse of "
+    case.add_figure("step_balance.png", fig,
+                    "(a) Per LB step: |fluid momentum lost - impulse of "
                  "the link forces| (lattice units), against the same quantity in the box without any disk node: "
-                 "the coupling adds nothing above the fluid step's own round-off."})
+                 "the coupling adds nothing above the fluid step's own round-off.")
 
     # (b) free disks: budgets over 1e4 steps ------------------------------------------------------
     runs = [("dense_simple", "250 free disks, simple", 250, "simple")]
-    if args.mode == "full":
+    if case.mode == "full":
         runs += [("dilute_simple", "40 free disks, simple", 40, "simple"),
                  ("dense_bouzidi", "250 free disks, Bouzidi", 250, "bouzidi")]
     free = {}
     for tag, label, n, scheme in runs:
-        csv = args.work / f"disks_{n}.csv"
+        csv = case.work / f"disks_{n}.csv"
         generate_disks(csv, n)
         free[tag] = (label, probe(exe, FREE, FREE_STEPS, 100,
                                   {"dem.particles_csv": str(csv), "coupling.bounce_back": scheme}, threads))
@@ -221,10 +220,10 @@ def body(args):
     ax2.set_title("fluid mass", fontsize=9)
     for ax in (ax1, ax2):
         ax.grid(True, axis="y", alpha=0.3)
-    pngs["budget.png"] = figures.png_bytes(fig)
-    figs.append({"file": "budget.png", "caption": f"(b) {label}: change over the run of the x-momentum (fluid, "
+    case.add_figure("budget.png", fig,
+                    f"(b) {label}: change over the run of the x-momentum (fluid, "
                  "disks, total, and the sources of the total: covered/uncovered nodes, two-step average, "
-                 "unexplained) and of the fluid mass (nodes, links, unexplained)."})
+                 "unexplained) and of the fluid mass (nodes, links, unexplained).")
 
     # (c) throughput and determinism --------------------------------------------------------------
     t = j["timers"]
@@ -232,11 +231,11 @@ def body(args):
     fig, ax = figures._new(f"(c) Time per part, {label} ({threads} thread)")
     ax.bar(list(parts), [100 * v / t["total_s"] for v in parts.values()])
     ax.set_ylabel("share of the coupled step time [%]")
-    pngs["throughput.png"] = figures.png_bytes(fig)
-    figs.append({"file": "throughput.png", "caption": f"(c) Shares of the coupled step in run (b): "
+    case.add_figure("throughput.png", fig,
+                    f"(c) Shares of the coupled step in run (b): "
                  f"{t['lb_steps_per_s']:.1f} LB steps/s, {t['dem_steps_per_s']:.0f} DE steps/s "
-                 f"({j['cells']} nodes, {j['disks']} disks)."})
-    csv = args.work / "disks_250.csv"
+                 f"({j['cells']} nodes, {j['disks']} disks).")
+    csv = case.work / "disks_250.csv"
     hashes = {}
     for nt in (1, 2):
         hashes[nt] = [probe(exe, FREE, 150, 1000, {"dem.particles_csv": str(csv)}, nt)["state_hash"] for _ in range(2)]
@@ -255,10 +254,10 @@ def body(args):
 
     work = [{"label": lab, "wall": [jj["timers"]["total_s"]], "error": [abs(jj["mass"]["relative_change"])]}
             for lab, jj in free.values()]
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
-        work, ylabel="|fluid mass drift| over the run [-]", title="Mass drift against wall time, runs (b)"))
-    figs.append({"file": "work_precision.png", "caption": "Relative fluid-mass drift of the free-disk runs against "
-                 "their coupled-step wall time."})
+    case.add_figure("work_precision.png", figures.work_precision_figure(
+        work, ylabel="|fluid mass drift| over the run [-]", title="Mass drift against wall time, runs (b)"),
+                    "Relative fluid-mass drift of the free-disk runs against "
+                 "their coupled-step wall time.")
 
     lm = m["from_links_kg"] / m["fluid_start_kg"]
     notes += [
@@ -283,9 +282,8 @@ def body(args):
               "(b) disks": "radius 3-5 h, density 2650 kg/m^3, seed 7, in the central 200 h x 200 h",
               "(b) u0": "(0.01, 0.004) lattice", "(b) steps": FREE_STEPS, "threads": threads,
               "probe": str(exe)}
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -54,13 +54,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE.parent / "dem_impact"))
-import demkit  # noqa: E402
-from harness import cli, figures, report, runner  # noqa: E402
+from harness import Case, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "dem_bond"
 TITLE = "DEM: cohesive bond, tensile and shear failure, no re-bonding (paper 2.1)"
 SCENE_T, SCENE_S = HERE / "bond_tension.toml", HERE / "bond_shear.toml"
 SCENE_R, SCENE_L = HERE / "bond_rebond.toml", HERE / "bond_later.toml"
@@ -85,6 +82,7 @@ REFERENCE = {
     "source": "het-lbm-dem-paper section 2.1 and Fig. 1 (cohesive-frictional contact law), parameters "
               "section 2.4; Cundall & Strack, Geotechnique 29, 47-65 (1979) for the incremental shear spring",
 }
+CASE = Case("dem_bond", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 X0, R0 = 0.004, 2.53e-4   # m, fixed disk 0 of the T, S scenes
 RHO = 2650.0
@@ -97,7 +95,7 @@ def material(scene):
 
 def failure_step(run_) -> int:
     """First step with no bond left (timeseries.csv every step)."""
-    ts = demkit.timeseries(run_)
+    ts = dem.timeseries(run_)
     gone = np.nonzero(ts["bonds"] < 0.5)[0]
     if gone.size == 0:
         raise runner.SolverError(f"{run_.out}: the bond never failed")
@@ -109,19 +107,19 @@ def break_log(run_, kb, shear: bool) -> bool:
     path = Path(run_.out) / "bond_breaks.csv"
     if not path.is_file():
         return False
-    b = demkit.read_csv(path)
+    b = runner.read_csv(path)
     return len(b["step"]) == 1 and int(b["step"][0]) == kb and bool(b["shear"][0]) == shear
 
 
-def forces_at(args, scene, tag, sets, step):
+def forces_at(case, scene, tag, sets, step):
     """Contact force on the fixed disk 0 after `step` steps (particles_final.csv): (Fn, Fs, bonds) with
     force on disk 0 = -Fn n + Fs t, n = +x (towards disk 1), t = +y."""
-    r_ = demkit.run(args.lbde, scene, args.work / tag / f"to_step_{step}", {**sets, "run.steps": step})
-    pf = demkit.particles_final(r_)
+    r_ = dem.run(case.lbde, scene, case.work / tag / f"to_step_{step}", {**sets, "run.steps": step})
+    pf = dem.particles_final(r_)
     return -float(pf["fx"][0]), float(pf["fy"][0]), int(pf["bonds"][0]), float(pf["torque"][0])
 
 
-def test_tension(args, kn_over_d, c, r1):
+def test_tension(case, kn_over_d, c, r1):
     d = R0 + r1
     kn, cn = kn_over_d * d, -c * d                  # kn = (kn/d) d, Cn = (Cn/d) d (paper 2.1, 2.4)
     dt = runner.read_scene(SCENE_T)["dem"]["dt"]
@@ -132,12 +130,12 @@ def test_tension(args, kn_over_d, c, r1):
     sets = {"dem.cn_over_d": -c, "dem.cs_over_d": c, "particles.1.radius": r1,
             "particles.1.x": X0 + d - delta_init, "particles.1.velocity": [v, 0.0], "run.steps": steps}
     tag = f"T_c{c}_r{r1 / R0:g}"
-    run_ = demkit.run(args.lbde, SCENE_T, args.work / tag / "full", sets)
+    run_ = dem.run(case.lbde, SCENE_T, case.work / tag / "full", sets)
     kb = failure_step(run_)
-    ps = demkit.particle_series(run_)
+    ps = dem.particle_series(run_)
     delta = d - (ps["x"][:, 1] - ps["x"][:, 0])    # delta = r_0 + r_1 - |x_1 - x_0|
-    fn_before, fs_before, bonds_before, _ = forces_at(args, SCENE_T, tag, sets, kb - 1)
-    fn_after, fs_after, bonds_after, _ = forces_at(args, SCENE_T, tag, sets, kb)
+    fn_before, fs_before, bonds_before, _ = forces_at(case, SCENE_T, tag, sets, kb - 1)
+    fn_after, fs_after, bonds_after, _ = forces_at(case, SCENE_T, tag, sets, kb)
     fn_trial = kn * delta[kb]                       # Fn = kn delta, the value the criterion saw at k_b
     fin = run_.summary["dem_final"]
     return {"label": f"C/d = {c} N/m, r_1/r_0 = {r1 / R0:g}", "c": c, "cn": cn, "kn": kn, "kb": kb,
@@ -145,11 +143,11 @@ def test_tension(args, kn_over_d, c, r1):
             "bracket": bool(fn_before >= cn > fn_trial and bonds_before == 1 and bonds_after == 0),
             "rel": abs(fn_before / cn - 1.0), "tensile": fin["bonds_broken_tensile"],
             "shear": fin["bonds_broken_shear"], "logged": break_log(run_, kb, shear=False),
-            "delta": delta, "t": ps["time"], "bonds": demkit.timeseries(run_)["bonds"], "run": run_,
+            "delta": delta, "t": ps["time"], "bonds": dem.timeseries(run_)["bonds"], "run": run_,
             "delta_after_m": delta[kb]}
 
 
-def test_shear(args, kn_over_d, ks_over_kn, mu, c, level):
+def test_shear(case, kn_over_d, ks_over_kn, mu, c, level):
     d = 2.0 * R0
     kn = kn_over_d * d                              # kn = (kn/d) d
     ks = ks_over_kn * kn                            # ks = (ks/kn) kn
@@ -165,12 +163,12 @@ def test_shear(args, kn_over_d, ks_over_kn, mu, c, level):
     sets = {"dem.cn_over_d": -c, "dem.cs_over_d": c, "particles.1.x": X0 + d - fn0 / kn,
             "particles.1.omega": omega, "particles.1.velocity": [v_sep, 0.0], "run.steps": steps}
     tag = f"S_c{c}_{level}"
-    run_ = demkit.run(args.lbde, SCENE_S, args.work / tag / "full", sets)
+    run_ = dem.run(case.lbde, SCENE_S, case.work / tag / "full", sets)
     kb = failure_step(run_)
-    ps, ts = demkit.particle_series(run_), demkit.timeseries(run_)
+    ps, ts = dem.particle_series(run_), dem.timeseries(run_)
     delta = d - (ps["x"][:, 1] - ps["x"][:, 0])
-    fn_b, fs_b, bonds_b, torque_b = forces_at(args, SCENE_S, tag, sets, kb - 1)
-    fn_a, fs_a, bonds_a, _ = forces_at(args, SCENE_S, tag, sets, kb)
+    fn_b, fs_b, bonds_b, torque_b = forces_at(case, SCENE_S, tag, sets, kb - 1)
+    fn_a, fs_a, bonds_a, _ = forces_at(case, SCENE_S, tag, sets, kb)
     strength_b = fn_b * mu + cs                     # at k_b - 1
     fn_trial = kn * delta[kb]                       # Fn = kn delta at k_b (bond_gap "paper": delta0 = 0)
     fs_trial = abs(fs_b) + ks * R0 * omega * dt     # |Fs| + ks |dus|, dus = r_1 omega dt (paper 2.1)
@@ -217,12 +215,12 @@ def rebound_error(ratio):
     return abs(ratio - 1.0) if ratio is not None else None
 
 
-def test_rebond(args, kn_over_d):
+def test_rebond(case, kn_over_d):
     sc = runner.read_scene(SCENE_R)
     p0, p1 = sc["particles"][0], sc["particles"][1]
     r, d = p1["radius"], p0["radius"] + p1["radius"]
     kn, cn = kn_over_d * d, sc["dem"]["cn_over_d"] * d
-    m, _ = demkit.mass_properties("disk", r, RHO)
+    m, _ = dem.mass_properties("disk", r, RHO)
     e_fail = cn * cn / (2.0 * kn)                   # bond energy at failure: kn delta^2/2 at kn delta = Cn
     v0 = math.sqrt(2.0 * 1.5 * e_fail / m)          # launch with 1.5 x that energy
     v1 = math.sqrt(2.0 * 0.5 * e_fail / m)          # speed left after the break (energy balance)
@@ -232,8 +230,8 @@ def test_rebond(args, kn_over_d):
     steps = int(2 * 400 + 4 * N_IMPACT + 2 * N_IMPACT) + 200
     xw = p1["x"] + r + free_path
     sets = {"dem.dt": dt, "particles.1.velocity": [v0, 0.0], "walls.0.point": [xw, 0.0], "run.steps": steps}
-    run_ = demkit.run(args.lbde, SCENE_R, args.work / "R" / "full", sets)
-    ts, ps = demkit.timeseries(run_), demkit.particle_series(run_)
+    run_ = dem.run(case.lbde, SCENE_R, case.work / "R" / "full", sets)
+    ts, ps = dem.timeseries(run_), dem.particle_series(run_)
     kb = failure_step(run_)
     delta = d - (ps["x"][:, 1] - ps["x"][:, 0])
     touching = delta > 0.0
@@ -248,13 +246,13 @@ def test_rebond(args, kn_over_d):
             "wall_gap": wall_gap, "ke_after_over_expected": ke_after, "run": run_, "e_fail": e_fail, "dt": dt}
 
 
-def test_later(args, kn_over_d):
+def test_later(case, kn_over_d):
     sc = runner.read_scene(SCENE_L)
     pts = sc["particles"]
     r = pts[5]["radius"]
     d = pts[4]["radius"] + r
     kn, cn = kn_over_d * d, sc["dem"]["cn_over_d"] * d
-    m, _ = demkit.mass_properties("disk", r, RHO)
+    m, _ = dem.mass_properties("disk", r, RHO)
     e_fail = cn * cn / (2.0 * kn)                   # energy a bond holds at failure
     v = math.sqrt(2.0 * 0.5 * e_fail / m)           # approach with half of it: a bond would capture the disk
     t_c = math.pi * math.sqrt(m / kn)
@@ -262,8 +260,8 @@ def test_later(args, kn_over_d):
     gap = pts[5]["x"] - pts[4]["x"] - d
     steps = int(gap / (v * dt)) + 3 * N_IMPACT
     sets = {"dem.dt": dt, "particles.5.velocity": [-v, 0.0], "run.steps": steps}
-    run_ = demkit.run(args.lbde, SCENE_L, args.work / "L" / "full", sets)
-    ts, ps = demkit.timeseries(run_), demkit.particle_series(run_)
+    run_ = dem.run(case.lbde, SCENE_L, case.work / "L" / "full", sets)
+    ts, ps = dem.timeseries(run_), dem.particle_series(run_)
     delta = d - (ps["x"][:, 5] - ps["x"][:, 4])
     ratio, k_on = rebound_ratio(ps["vx"][:, 5], delta > 0.0, 0)
     tol = sc["dem"]["bond_tolerance"]
@@ -274,7 +272,7 @@ def test_later(args, kn_over_d):
             "t": ps["time"], "bonds": ts["bonds"], "contacts": ts["contacts"], "delta": delta, "run": run_}
 
 
-def body(args):
+def body(case):
     sc_t = runner.read_scene(SCENE_T)
     kn_over_d, ks_over_kn, mu = material(sc_t)
     for s in (SCENE_S, SCENE_R, SCENE_L):
@@ -282,7 +280,7 @@ def body(args):
     runs, thr, variants = [], [], []
 
     # ---- T: tension -----------------------------------------------------------------------
-    tens = [test_tension(args, kn_over_d, c, R0) for c in COHESIONS] + [test_tension(args, kn_over_d, 1.01, 1.5 * R0)]
+    tens = [test_tension(case, kn_over_d, c, R0) for c in COHESIONS] + [test_tension(case, kn_over_d, 1.01, 1.5 * R0)]
     runs += [t["run"] for t in tens]
     variants.append({"name": "T: bonded pair pulled apart (error = |Fn(k_b - 1)/Cn - 1|)",
                      "rows": [report.make_row(t["kb"], t["rel"], None, t["run"], level=t["label"], Cn_N=t["cn"],
@@ -303,7 +301,7 @@ def body(args):
                            max(abs(t["fn_after"]) + abs(t["fs_after"]) for t in tens), 0.0))
 
     # ---- S: shear -------------------------------------------------------------------------
-    shear = [test_shear(args, kn_over_d, ks_over_kn, mu, c, lv) for c in COHESIONS
+    shear = [test_shear(case, kn_over_d, ks_over_kn, mu, c, lv) for c in COHESIONS
              for lv in ("compression", "touching", "tension")]
     runs += [s["run"] for s in shear]
     variants.append({"name": "S: bonded pair sheared (error = | |Fs(k_b - 1)| / (Fn tan Phi + Cs) - 1 |)",
@@ -335,7 +333,7 @@ def body(args):
                            max(abs(s["fn_after"]) + abs(s["fs_after"]) for s in apart), 0.0))
 
     # ---- R: no re-bonding after a break ----------------------------------------------------------
-    rb = test_rebond(args, kn_over_d)
+    rb = test_rebond(case, kn_over_d)
     runs.append(rb["run"])
     thr.append(th.equal_to("R: bonds after the tensile break, max over the remaining steps", rb["bonds_after_max"], 0))
     thr.append(th.equal_to("R: the broken pair came into contact again (1 = yes)",
@@ -344,7 +342,7 @@ def body(args):
                           rebound_error(rb["ratio"]), REBOUND_LIMIT))
 
     # ---- L: bonds only at the start ------------------------------------------------------------
-    lt = test_later(args, kn_over_d)
+    lt = test_later(case, kn_over_d)
     runs.append(lt["run"])
     thr.append(th.equal_to("L: bonds created at the start (pairs A touching, B within the tolerance; not C)",
                            lt["created"], 2))
@@ -369,7 +367,6 @@ def body(args):
                      "rows": [row_r, row_l]})
 
     # ---- figures -------------------------------------------------------------------------------
-    pngs, figs = {}, []
     fig, ax = figures._new("T: normal force of a bonded pair pulled apart")
     for k, t in enumerate(tens):
         fn = np.where(t["bonds"] > 0.5, t["kn"] * t["delta"], 0.0)  # bonded: Fn = kn delta; broken, apart: 0
@@ -379,11 +376,11 @@ def body(args):
     ax.set_xlabel("opening of the pair delta(0) - delta [nm]")
     ax.set_ylabel("normal force Fn [mN] (compression > 0)")
     ax.legend(fontsize=7)
-    pngs["tension.png"] = figures.png_bytes(fig)
-    figs.append({"file": "tension.png", "caption": "T: normal force kn delta of the bonded pair (from the positions "
+    case.add_figure("tension.png", fig,
+                    "T: normal force kn delta of the bonded pair (from the positions "
                  "while bonds = 1) against the opening; dotted: Cn = (Cn/d) d of each level; circles: the force on "
                  "the fixed disk read from particles_final.csv at the last bonded step k_b - 1. After the failure the "
-                 "force is zero (disks apart)."})
+                 "force is zero (disks apart).")
     fig, ax = figures._new("S: shear force of a bonded pair sheared at three normal levels (C/d = 1.01 N/m)")
     for k, s in enumerate([s for s in shear if s["c"] == 1.01]):
         n_ = np.arange(len(s["t"]))
@@ -395,12 +392,12 @@ def body(args):
     ax.set_xlabel("step / failure step k_b [-]")
     ax.set_ylabel("shear force |Fs| [mN]")
     ax.legend(fontsize=7)
-    pngs["shear.png"] = figures.png_bytes(fig)
-    figs.append({"file": "shear.png", "caption": "S: |Fs| at every step from the elastic energy "
+    case.add_figure("shear.png", fig,
+                    "S: |Fs| at every step from the elastic energy "
                  "(Fs^2/(2 ks) = dem_elastic - kn delta^2/2) against the step over the failure step, with the "
                  "strength Fn tan Phi + Cs before and the friction limit Fn tan Phi after the failure (dotted); "
                  "circles: |Fs| from particles_final.csv at k_b - 1. In compression the pair then slides at exactly "
-                 "Fn tan Phi while it backs away, and the force vanishes when delta < 0 (no tension)."})
+                 "Fn tan Phi while it backs away, and the force vanishes when delta < 0 (no tension).")
     fig, axes = figures.plt.subplots(1, 2, figsize=(11.0, 4.2))
     ax = axes[0]
     ax.plot(rb["t"] * 1e3, rb["delta"] * 1e9, "-", lw=1.0, label="overlap of the broken pair delta [nm]")
@@ -420,11 +417,11 @@ def body(args):
     ax.legend(fontsize=7)
     for a in axes:
         a.grid(True, alpha=0.3)
-    pngs["no_rebond.png"] = figures.png_bytes(fig)
-    figs.append({"file": "no_rebond.png", "caption": "Left (R): overlap of the pair whose bond broke, overlap with "
+    case.add_figure("no_rebond.png", fig,
+                    "Left (R): overlap of the pair whose bond broke, overlap with "
                  "the wall, and the bond count: the bond breaks once and never returns, though the disks touch "
                  "again. Right (L): pair C comes into contact after the start: contacts rise to 3 but the bond count "
-                 "stays 2 (pairs A and B), and the disk rebounds."})
+                 "stays 2 (pairs A and B), and the disk rebounds.")
 
     t0 = tens[1]
     params = {"kn/d": f"{kn_over_d:g} N/m^2", "ks/kn": ks_over_kn, "Phi": f"{sc_t['dem']['friction_deg']:g} deg",
@@ -436,7 +433,7 @@ def body(args):
               "R, L: dem.dt = t_c/200": f"{rb['dt']:.4g} s",
               "R, L: bond energy at failure Cn^2/(2 kn)": f"{rb['e_fail']:.4g} J"}
     notes = [
-        demkit.convention_note("disk", "none (dem.restitution = 1, dem.local_damping = 0)", runs,
+        dem.convention_note("disk", "none (dem.restitution = 1, dem.local_damping = 0)", runs,
                                "two- to six-disk runs, overhead-dominated"),
         "How the failure force is measured: particles_series.csv has positions and velocities only, so the "
         "force at the last bonded step is read from particles_final.csv (fx, fy of the fixed disk = its contact "
@@ -449,9 +446,8 @@ def body(args):
         "contact point's shear displacement grows (r_1 omega dt per step); in the compression variant disk 1 also "
         "backs away slowly, which lowers Fn during loading and pulls the pair apart after the failure.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -54,13 +54,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE.parent / "dem_impact"))
-import demkit  # noqa: E402
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "dem_damped_impact"
 TITLE = "DEM: damped normal impact, restitution coefficient (linear spring-dashpot)"
 SCENE_PAIR = HERE / "damped_pair.toml"
 SCENE_WALL = HERE / "damped_wall.toml"
@@ -90,6 +87,7 @@ REFERENCE = {
     "source": "Tsuji, Tanaka & Ishida, Powder Technol. 71, 239-250 (1992); Schaefer, Dippel & Wolf, "
               "J. Phys. I France 6, 5-20 (1996); Chung & Ooi, Granular Matter 13, 643-656 (2011), test 2",
 }
+CASE = Case("dem_damped_impact", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 R = 2.53e-4          # m, radius of disk 0
 RHO = 2650.0         # kg/m^3
@@ -105,28 +103,28 @@ CONFIGS = {  # key: (label, wall?, r1/r0, rho1/rho0)
 def analytic(cfg, convention, kn_over_d, e):
     """(t_c, c, m*) of the damped linear spring-dashpot contact."""
     _, wall, fr, frho = CONFIGS[cfg]
-    m0, _ = demkit.mass_properties(convention, R, RHO)
+    m0, _ = dem.mass_properties(convention, R, RHO)
     if wall:
         m_eff, d = m0, 2.0 * R                          # wall: m* = m, d = 2 r
     else:
-        m1, _ = demkit.mass_properties(convention, fr * R, frho * RHO)
+        m1, _ = dem.mass_properties(convention, fr * R, frho * RHO)
         m_eff, d = m0 * m1 / (m0 + m1), R + fr * R      # m* = m_i m_j / (m_i + m_j), d = r_i + r_j
     kn = kn_over_d * d                                  # kn = (kn/d) d (paper 2.1, 2.4)
-    c = 2.0 * demkit.damping_ratio(e) * math.sqrt(m_eff * kn)          # c = 2 zeta sqrt(m* kn)
+    c = 2.0 * dem.damping_ratio(e) * math.sqrt(m_eff * kn)          # c = 2 zeta sqrt(m* kn)
     t_c = math.pi / math.sqrt(kn / m_eff - (c / (2.0 * m_eff)) ** 2)   # damped half period
     e_formula = math.exp(-c * t_c / (2.0 * m_eff))                     # e = exp(-c t_c / 2m*)
     assert abs(e_formula - e) < 1e-12, (e, e_formula)  # zeta(e) inverts e(zeta) exactly
     return t_c, c, m_eff
 
 
-def body(args):
+def body(case):
     kn_over_d = runner.read_scene(SCENE_PAIR)["dem"]["kn_over_d"]
     assert runner.read_scene(SCENE_WALL)["dem"]["kn_over_d"] == kn_over_d
-    phases = PHASES[args.mode]
+    phases = PHASES[case.mode]
     variants, thr, runs_all, forced = [], [], [], []
     curves = {}    # (cfg, convention, e) -> error lists over N_SWEEP
     ratio_at = {}  # (cfg, convention, e, N) -> measured rebound ratio at the onset phase 0.37
-    for convention in CONVENTIONS[args.mode]:
+    for convention in CONVENTIONS[case.mode]:
         for cfg, (label, wall, fr, frho) in CONFIGS.items():
             rows = []
             worst = {"e100": 0.0, "e1000": 0.0, "d100": 0.0, "d1000": 0.0, "order": math.inf}
@@ -135,10 +133,10 @@ def body(args):
                 err_e, err_d, err_q, runs, flags = [], [], [], [], []
                 for n in N_SWEEP:
                     ee, ed, eq, refused = 0.0, 0.0, 0.0, False
-                    for phase, shift in ((p, f) for p in phases for f in END_SHIFTS[args.mode]):
-                        out = args.work / f"{cfg}_{convention}" / f"e{e}_N{n}_phase{phase}_shift{shift}"
-                        im = demkit.normal_impact(
-                            args.lbde, SCENE_WALL if wall else SCENE_PAIR, out, wall, R, V, t_c / (n - shift),
+                    for phase, shift in ((p, f) for p in phases for f in END_SHIFTS[case.mode]):
+                        out = case.work / f"{cfg}_{convention}" / f"e{e}_N{n}_phase{phase}_shift{shift}"
+                        im = dem.normal_impact(
+                            case.lbde, SCENE_WALL if wall else SCENE_PAIR, out, wall, R, V, t_c / (n - shift),
                             phase, n,
                             r1=0.0 if wall else fr * R, rho1=None if wall else frho * RHO, x0=X0,
                             sets={"dem.mass_convention": convention, "dem.restitution": e},
@@ -149,7 +147,7 @@ def body(args):
                         if im.run.forced:
                             refused = True
                             forced.append((cfg, convention, e, n, im.run.refusal))
-                        ts = demkit.timeseries(im.run)
+                        ts = dem.timeseries(im.run)
                         e0 = im.energy[0]
                         ee = max(ee, abs(im.velocity_ratio / e - 1.0))
                         ed = max(ed, abs(im.duration / t_c - 1.0))
@@ -184,8 +182,6 @@ def body(args):
                                LIMIT_N1000),
                     th.at_least(f"{name}: smallest over e of the LSQ order of the restitution error, "
                                 f"N = {N_ORDER_FIT[0]}..{N_ORDER_FIT[-1]}", worst["order"], ORDER_MIN)]
-
-    pngs, figs = {}, []
     # e measured against e requested, for three steps (disk convention)
     fig, axes = figures.plt.subplots(1, 2, figsize=(11.0, 4.3))
     ax = axes[0]
@@ -212,11 +208,11 @@ def body(args):
     ax.legend(fontsize=7, ncol=2)
     for a in axes:
         a.grid(True, which="both", alpha=0.3)
-    pngs["restitution.png"] = figures.png_bytes(fig)
-    figs.append({"file": "restitution.png", "caption": "Left: measured rebound speed ratio against the "
+    case.add_figure("restitution.png", fig,
+                    "Left: measured rebound speed ratio against the "
                  "requested dem.restitution for dt = t_c/10, t_c/20 and t_c/100 (line: identity). Right: relative "
                  "error of the restitution against N = t_c/dt for each e (disk-disk), with the acceptance "
-                 "limits at N = 100 and 1000 (red triangles) and a slope -2 guide."})
+                 "limits at N = 100 and 1000 (red triangles) and a slope -2 guide.")
 
     fig, ax = figures._new("Contact duration error and energy bookkeeping, disk-disk (disk convention)")
     for k, e in enumerate((0.2, 0.5, 0.9)):
@@ -228,11 +224,11 @@ def body(args):
     ax.set_xlabel("N = t_c / dt [-]")
     ax.set_ylabel("relative error [-]")
     ax.legend(fontsize=7)
-    pngs["duration_energy.png"] = figures.png_bytes(fig)
-    figs.append({"file": "duration_energy.png", "caption": "Relative error of the contact duration against the "
+    case.add_figure("duration_energy.png", fig,
+                    "Relative error of the contact duration against the "
                  "damped half period t_c = pi/sqrt(kn/m* - (c/2m*)^2) (solid), and of the dashpot dissipation "
                  "booked by the engine (timeseries dem_dissipated) against the kinetic energy lost in the "
-                 "exact impact, (1 - e^2) E_0 (dashed), against N."})
+                 "exact impact, (1 - e^2) E_0 (dashed), against N.")
 
     # where the contact ends inside the step: a finer sweep of the end shift at N = 100 and 1000
     fig, ax = figures._new("Restitution error against where the contact ends in the step (disk-disk, disk conv.)")
@@ -242,7 +238,7 @@ def body(args):
         for j, n in enumerate((100, 1000)):
             err = []
             for f in shifts:
-                im = demkit.normal_impact(args.lbde, SCENE_PAIR, args.work / "sawtooth" / f"e{e}_N{n}_f{f}", False, R,
+                im = dem.normal_impact(case.lbde, SCENE_PAIR, case.work / "sawtooth" / f"e{e}_N{n}_f{f}", False, R,
                                           V, t_c / (n - f), 0.37, n, r1=R, x0=X0, sets={"dem.restitution": e},
                                           force_if_refused=True)
                 runs_all.append(im.run)
@@ -252,25 +248,25 @@ def body(args):
     ax.set_xlabel("end shift f: dt = t_c / (N - f) [-]")
     ax.set_ylabel("(e_measured / e - 1) x N [-]")
     ax.legend(fontsize=7, ncol=2)
-    pngs["end_phase.png"] = figures.png_bytes(fig)
-    figs.append({"file": "end_phase.png", "caption": "Restitution error times N against the end shift f "
+    case.add_figure("end_phase.png", fig,
+                    "Restitution error times N against the end shift f "
                  "(dt = t_c/(N - f) moves the end of the contact by f of a step; onset phase 0.37). The curves for "
                  "N = 100 and N = 1000 coincide: the error is first order in dt, with a sawtooth jump where the "
                  "contact end crosses a step. Only f = 0 (t_c/dt a whole number) is small: there the errors of "
                  "onset and end cancel. Cause: the dashpot force c d(delta)/dt is not zero when the overlap is "
                  "(it jumps to c v at the onset and from -c e v at the end), and the engine switches the contact "
-                 "on and off at whole steps, so a fraction of a step of a finite force is missed or added."})
+                 "on and off at whole steps, so a fraction of a step of a finite force is missed or added.")
 
     t_c_ex, c_ex, m_ex = analytic("pair", "disk", kn_over_d, 0.5)
     params = {"kn/d": f"{kn_over_d:g} N/m^2", "radius r_i": f"{R:g} m", "density": f"{RHO:g} kg/m^3",
               "approach speed v": f"{V:g} m/s", "restitutions e": str(RESTITUTIONS), "N = t_c/dt": str(N_SWEEP),
-              "onset phases": str(phases), "end shifts f (dt = t_c/(N - f))": str(END_SHIFTS[args.mode]),
-              "mass conventions": str(CONVENTIONS[args.mode]),
+              "onset phases": str(phases), "end shifts f (dt = t_c/(N - f))": str(END_SHIFTS[case.mode]),
+              "mass conventions": str(CONVENTIONS[case.mode]),
               "example (equal disks, e = 0.5): m*, c, t_c": f"{m_ex:.4g} kg, {c_ex:.4g} N s/m, {t_c_ex:.4g} s",
               "runs with dem.force_dt (step refused by the bound)": len(forced)}
     forced_n = sorted({(f[0], f[1], f[2], f[3]) for f in forced})
     notes = [
-        demkit.convention_note(CONVENTIONS[args.mode],
+        dem.convention_note(CONVENTIONS[case.mode],
                                "normal viscous dashpot of dem.restitution = e (c = 2 zeta sqrt(m* kn), normal "
                                "direction only); no local damping (dem.local_damping = 0)", runs_all,
                                "two-disk runs: per-step overhead dominates"),
@@ -300,9 +296,8 @@ def body(args):
                      "overlap (onset and end located inside the step from the overlaps before and after), or a "
                      "dashpot force that vanishes with the overlap; the limits are the acceptance criteria and are "
                      "not relaxed.")
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

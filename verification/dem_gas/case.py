@@ -43,13 +43,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE.parent / "dem_impact"))
-import demkit  # noqa: E402
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "dem_gas"
 TITLE = "DEM: granular gas of 1000 elastic disks, energy drift and momentum conservation"
 SCENE_BOX, SCENE_FREE = HERE / "gas_box.toml", HERE / "gas_free.toml"
 N_DISKS = 1000
@@ -87,6 +84,7 @@ REFERENCE = {
               "symplectic, second order, exact conservation of linear and angular momentum for central pair "
               "forces)",
 }
+CASE = Case("dem_gas", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def make_gas(path: Path, size: float, drift=(0.0, 0.0)):
@@ -110,21 +108,21 @@ def make_gas(path: Path, size: float, drift=(0.0, 0.0)):
     return r
 
 
-def body(args):
+def body(case):
     box = runner.read_scene(SCENE_BOX)
-    dem = box["dem"]
+    box_dem = box["dem"]
     size = box["domain"]["lx"]
-    m_mean, _ = demkit.mass_properties(dem["mass_convention"], R_MEAN, dem["density"], dem["thickness"])
-    kn = dem["kn_over_d"] * 2.0 * R_MEAN                        # kn = (kn/d) d, d = 2 r_mean
+    m_mean, _ = dem.mass_properties(box_dem["mass_convention"], R_MEAN, box_dem["density"], box_dem["thickness"])
+    kn = box_dem["kn_over_d"] * 2.0 * R_MEAN                        # kn = (kn/d) d, d = 2 r_mean
     t_c = math.pi * math.sqrt(0.5 * m_mean / kn)                 # t_c = pi sqrt(m*/kn), m* = m/2
-    radii = make_gas(args.work / "gas_box.csv", size)
+    radii = make_gas(case.work / "gas_box.csv", size)
     phi = float(np.sum(math.pi * radii**2) / size**2)           # area fraction
-    ns, steps = N_SWEEP[args.mode], STEPS[args.mode]
+    ns, steps = N_SWEEP[case.mode], STEPS[case.mode]
     runs, drift, maxdev, series = [], [], [], {}
     for n in ns:
-        r_ = demkit.run(args.lbde, SCENE_BOX, args.work / f"box_N{n}",
-                        {"dem.particles_csv": str(args.work / "gas_box.csv"), "dem.dt": t_c / n, "run.steps": steps})
-        ts = demkit.timeseries(r_)
+        r_ = dem.run(case.lbde, SCENE_BOX, case.work / f"box_N{n}",
+                        {"dem.particles_csv": str(case.work / "gas_box.csv"), "dem.dt": t_c / n, "run.steps": steps})
+        ts = dem.timeseries(r_)
         e = ts["dem_kinetic"] + ts["dem_elastic"]
         drift.append(abs(e[-1] - e[0]) / e[0])
         maxdev.append(float(np.max(np.abs(e - e[0])) / e[0]))
@@ -141,14 +139,14 @@ def body(args):
            th.at_least(f"LSQ observed order of the drift after {steps} steps, N = {ns[0]}..{ns[-1]}", order, ORDER_MIN)]
 
     # ---- free gas: momentum and angular momentum ---------------------------------------------
-    make_gas(args.work / "gas_free.csv", size, DRIFT)
-    free = demkit.run(args.lbde, SCENE_FREE, args.work / "free",
-                      {"dem.particles_csv": str(args.work / "gas_free.csv"), "dem.dt": t_c / N_REF,
+    make_gas(case.work / "gas_free.csv", size, DRIFT)
+    free = dem.run(case.lbde, SCENE_FREE, case.work / "free",
+                      {"dem.particles_csv": str(case.work / "gas_free.csv"), "dem.dt": t_c / N_REF,
                        "run.steps": FREE_STEPS})
     runs.append(free)
-    ps = demkit.particle_series(free)
+    ps = dem.particle_series(free)
     fd = free.summary["scene"]["dem"]
-    m, inertia = demkit.mass_properties(fd["mass_convention"], radii, fd["density"], fd["thickness"])
+    m, inertia = dem.mass_properties(fd["mass_convention"], radii, fd["density"], fd["thickness"])
     px, py = (m * ps["vx"]).sum(axis=1), (m * ps["vy"]).sum(axis=1)          # P = sum m v
     xc, yc = ps["x"] - 0.5 * size, ps["y"] - 0.5 * size                        # about the domain centre
     ang = (m * (xc * ps["vy"] - yc * ps["vx"]) + inertia * ps["omega"]).sum(axis=1)  # L = sum m r x v + I w
@@ -156,7 +154,7 @@ def body(args):
     l_scale = (m * np.hypot(xc[0], yc[0]) * np.hypot(ps["vx"][0], ps["vy"][0])).sum()  # sum m |r| |v|
     p_err = np.hypot(px - px[0], py - py[0]) / p_scale
     l_err = np.abs(ang - ang[0]) / l_scale
-    ts_free = demkit.timeseries(free)
+    ts_free = dem.timeseries(free)
     collisions = float(ts_free["contacts"].mean())
     thr += [th.at_most(f"free gas: max_t |P(t) - P(0)| / sum m|v| over {FREE_STEPS} steps", float(p_err.max()),
                        MOMENTUM_LIMIT),
@@ -167,8 +165,6 @@ def body(args):
                         P0_kg_m_per_s=float(np.hypot(px[0], py[0])), scale=float(p_scale), mean_contacts=collisions),
         report.make_row(N_REF, float(l_err.max()), None, free, quantity="angular momentum",
                         L0_kg_m2_per_s=float(ang[0]), scale=float(l_scale), mean_contacts=collisions)]})
-
-    pngs, figs = {}, []
     fig, axes = figures.plt.subplots(1, 2, figsize=(11.5, 4.3))
     for n in ns:
         t, de, _ = series[n]
@@ -189,11 +185,11 @@ def body(args):
     axes[1].legend(fontsize=7)
     for a in axes:
         a.grid(True, which="both", alpha=0.3)
-    pngs["energy.png"] = figures.png_bytes(fig)
-    figs.append({"file": "energy.png", "caption": f"Left: relative total energy of the walled gas over {steps} steps "
+    case.add_figure("energy.png", fig,
+                    f"Left: relative total energy of the walled gas over {steps} steps "
                  "for each dt. Right: drift at the end and largest deviation against N = t_c/dt, with slope -2.5 "
                  "(random walk of O(dt^2) collision errors, collisions counted proportional to dt) and -3 "
-                 "(systematic) guides."})
+                 "(systematic) guides.")
     fig, ax = figures._new("Free gas: momentum and angular momentum errors")
     tt = ps["time"]
     ax.semilogy(tt, np.maximum(p_err, figures.TINY), "o-", ms=3, label="|P(t) - P(0)| / sum m|v|")
@@ -202,18 +198,18 @@ def body(args):
     ax.set_xlabel("time [s]")
     ax.set_ylabel("relative error [-]")
     ax.legend(fontsize=8)
-    pngs["momentum.png"] = figures.png_bytes(fig)
-    figs.append({"file": "momentum.png", "caption": "Free gas (no walls): relative errors of total linear and angular "
-                 "momentum against time (floor 1e-17 = exactly zero); round-off only."})
+    case.add_figure("momentum.png", fig,
+                    "Free gas (no walls): relative errors of total linear and angular "
+                 "momentum against time (floor 1e-17 = exactly zero); round-off only.")
 
-    tp = demkit.throughput(runs[:len(ns)])
+    tp = dem.throughput(runs[:len(ns)])
     params = {"disks": N_DISKS, "radii": f"{R_MEAN:g} m x (1 +/- {SPREAD:g}), uniform", "area fraction": phi,
               "box": f"{size:g} m x {size:g} m, 4 walls", "v_rms": f"{V_RMS:g} m/s", "seed": SEED,
-              "kn/d": f"{dem['kn_over_d']:g} N/m^2", "friction, ks": "none (Phi = 0, ks/kn = 0)",
+              "kn/d": f"{box_dem['kn_over_d']:g} N/m^2", "friction, ks": "none (Phi = 0, ks/kn = 0)",
               "t_c (two mean disks)": f"{t_c:.4g} s", "N = t_c/dt": str(ns), "steps": steps,
               "free gas: steps, dt, mean velocity": f"{FREE_STEPS}, t_c/{N_REF}, {DRIFT} m/s"}
     notes = [
-        demkit.convention_note(dem["mass_convention"], "none (dem.restitution = 1, dem.local_damping = 0, no friction)",
+        dem.convention_note(box_dem["mass_convention"], "none (dem.restitution = 1, dem.local_damping = 0, no friction)",
                                runs[:len(ns)], f"1000-disk runs on one thread: median {tp['median']:.3g} "
                                "disk-steps/s is the engine's throughput for a dilute gas"),
         "Energy drift: the kink of the contact force at delta = 0 makes each collision leave an energy error of "
@@ -224,9 +220,8 @@ def body(args):
         "gathered in a fixed order), so only the rounding of sum m v remains; likewise for the angular momentum of "
         "central forces. The masses are recomputed here from the radii and the mass convention.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -48,13 +48,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE))
-import demkit  # noqa: E402
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "dem_impact"
 TITLE = "DEM: elastic normal impact, disk-disk and disk-wall (linear spring)"
 SCENE_PAIR = HERE / "impact_pair.toml"
 SCENE_WALL = HERE / "impact_wall.toml"
@@ -83,6 +80,7 @@ REFERENCE = {
               "test 1; Schaefer, Dippel & Wolf, J. Phys. I France 6, 5-20 (1996); contact law: "
               "het-lbm-dem-paper section 2.1",
 }
+CASE = Case("dem_impact", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 R = 2.53e-4          # m, radius of disk 0 (paper d_mean / 2)
 RHO = 2650.0         # kg/m^3
@@ -98,21 +96,21 @@ CONFIGS = {  # key: (label, wall?, r1/r0, rho1/rho0)
 def analytic(cfg, convention, kn_over_d):
     """(t_c, delta_max, m*, kn) of the linear spring impact."""
     _, wall, fr, frho = CONFIGS[cfg]
-    m0, _ = demkit.mass_properties(convention, R, RHO)
+    m0, _ = dem.mass_properties(convention, R, RHO)
     if wall:
         m_eff, d = m0, 2.0 * R                          # wall: m* = m, d = 2 r
     else:
-        m1, _ = demkit.mass_properties(convention, fr * R, frho * RHO)
+        m1, _ = dem.mass_properties(convention, fr * R, frho * RHO)
         m_eff, d = m0 * m1 / (m0 + m1), R + fr * R      # m* = m_i m_j / (m_i + m_j), d = r_i + r_j
     kn = kn_over_d * d                                  # kn = (kn/d) d (paper 2.1, 2.4)
     return math.pi * math.sqrt(m_eff / kn), V * math.sqrt(m_eff / kn), m_eff, kn  # t_c, v sqrt(m*/kn)
 
 
-def one_run(args, cfg, convention, n, phase, shift, kn_over_d):
+def one_run(case, cfg, convention, n, phase, shift, kn_over_d):
     _, wall, fr, frho = CONFIGS[cfg]
     t_c, dmax, _, _ = analytic(cfg, convention, kn_over_d)
-    out = args.work / f"{cfg}_{convention}" / f"N{n}_phase{phase}_shift{shift}"
-    im = demkit.normal_impact(args.lbde, SCENE_WALL if wall else SCENE_PAIR, out, wall, R, V, t_c / (n - shift),
+    out = case.work / f"{cfg}_{convention}" / f"N{n}_phase{phase}_shift{shift}"
+    im = dem.normal_impact(case.lbde, SCENE_WALL if wall else SCENE_PAIR, out, wall, R, V, t_c / (n - shift),
                               phase, n,
                               r1=0.0 if wall else fr * R, rho1=None if wall else frho * RHO, x0=X0,
                               sets={"dem.mass_convention": convention}, free_steps=FREE_STEPS,
@@ -125,19 +123,19 @@ def one_run(args, cfg, convention, n, phase, shift, kn_over_d):
     return im, errs
 
 
-def body(args):
+def body(case):
     kn_over_d = runner.read_scene(SCENE_PAIR)["dem"]["kn_over_d"]
     assert runner.read_scene(SCENE_WALL)["dem"]["kn_over_d"] == kn_over_d
     variants, thr, conv_series, runs_all = [], [], [], []
     energy_plot, overlap_plot = {}, {}
-    for convention in CONVENTIONS[args.mode]:
+    for convention in CONVENTIONS[case.mode]:
         for cfg, (label, *_rest) in CONFIGS.items():
             worst = {q: [] for q in ("duration", "overlap", "rebound", "energy_dev")}
             runs = []
             for n in N_SWEEP:
                 per_phase = []
                 for phase, shift in ((p, f) for p in PHASES for f in END_SHIFTS):
-                    im, errs = one_run(args, cfg, convention, n, phase, shift, kn_over_d)
+                    im, errs = one_run(case, cfg, convention, n, phase, shift, kn_over_d)
                     per_phase.append(errs)
                     runs_all.append(im.run)
                     if convention == "disk" and phase == PHASES[1] and shift == 0.0:
@@ -169,15 +167,13 @@ def body(args):
             for q, qname in (("duration", "duration"), ("overlap", "peak overlap"), ("rebound", "rebound ratio")):
                 conv_series.append({"label": f"{cfg} {convention}: {qname}", "N": N_SWEEP, "error": worst[q],
                                     "order": analysis.observed_order(N_SWEEP, worst[q])})
-
-    pngs, figs = {}, []
-    pngs["convergence.png"] = figures.png_bytes(figures.convergence_figure(
+    case.add_figure("convergence.png", figures.convergence_figure(
         conv_series, xlabel="N = t_c / dt [-]", ylabel="relative error |measured/analytic - 1| [-]",
-        guide_order=2.0, title="Elastic impact: error against time step (worst phase)"))
-    figs.append({"file": "convergence.png", "caption": "Relative errors of the contact duration, the peak "
+        guide_order=2.0, title="Elastic impact: error against time step (worst phase)"),
+                    "Relative errors of the contact duration, the peak "
                  "overlap and the rebound speed ratio against N = t_c/dt (log-log), worst over the onset "
                  f"phases {PHASES} and end shifts {END_SHIFTS} (dt = t_c/(N - f)), with the least-squares "
-                 "slope; dotted: slope -2 guide."})
+                 "slope; dotted: slope -2 guide.")
 
     t_c_pair = analytic("pair", "disk", kn_over_d)[0]
     fig, axes = figures.plt.subplots(1, 2, figsize=(11.0, 4.2))
@@ -198,14 +194,14 @@ def body(args):
         ax.set_xlabel("(t - t_on) / t_c [-]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    pngs["energy.png"] = figures.png_bytes(fig)
-    figs.append({"file": "energy.png", "caption": "Total energy kinetic + elastic (timeseries.csv, every step) "
+    case.add_figure("energy.png", fig,
+                    "Total energy kinetic + elastic (timeseries.csv, every step) "
                  "relative to the initial kinetic energy E_0 during the disk-disk contact (dotted: analytic "
                  "onset and end), onset phase 0.37. Left: E/E_0 at the two coarsest steps. Right: the "
                  "deviation times N^2 for N = 10 ... 1000: the curves collapse, i.e. the energy error inside "
                  "the contact is O((dt/t_c)^2) (velocity Verlet conserves a shadow energy). Here t_c/dt is a "
                  "whole number, so what is left after the contact nearly cancels; for other steps it is "
-                 "O((dt/t_c)^2) too (rebound-ratio error)."})
+                 "O((dt/t_c)^2) too (rebound-ratio error).")
 
     fig, ax = figures._new("Overlap history against the analytic half sine (disk convention, N = 10)")
     tt = np.linspace(0.0, 1.0, 200)
@@ -222,10 +218,10 @@ def body(args):
     ax.set_xlabel("(t - t_on) / t_c [-]")
     ax.set_ylabel("overlap delta / (v sqrt(m*/kn)) [-]")
     ax.legend(fontsize=8)
-    pngs["overlap.png"] = figures.png_bytes(fig)
-    figs.append({"file": "overlap.png", "caption": "Overlap sampled every step at the coarsest step "
+    case.add_figure("overlap.png", fig,
+                    "Overlap sampled every step at the coarsest step "
                  "dt = t_c/10 (markers, time from the interpolated onset) against the analytic half "
-                 "sine (v/w0) sin(w0 t); all three configurations collapse in these units."})
+                 "sine (v/w0) sin(w0 t); all three configurations collapse in these units.")
 
     scene = runner.read_scene(SCENE_PAIR)
     t_c_wall, dmax_wall, m_wall, kn_wall = analytic("wall", "disk", kn_over_d)
@@ -238,10 +234,10 @@ def body(args):
                   f"{kn_wall:.4g} N/m, {m_wall:.4g} kg, {t_c_wall:.4g} s, {dmax_wall:.4g} m",
               "N = t_c/dt (nominal)": str(N_SWEEP), "onset phases (fraction of a step)": str(PHASES),
               "end shifts f (dt = t_c/(N - f))": str(END_SHIFTS),
-              "mass conventions": str(CONVENTIONS[args.mode]), "restitution": scene["dem"]["restitution"],
+              "mass conventions": str(CONVENTIONS[case.mode]), "restitution": scene["dem"]["restitution"],
               "local damping": scene["dem"]["local_damping"]}
     notes = [
-        demkit.convention_note(CONVENTIONS[args.mode], "none (dem.restitution = 1, no dashpot; "
+        dem.convention_note(CONVENTIONS[case.mode], "none (dem.restitution = 1, no dashpot; "
                                "dem.local_damping = 0)", runs_all,
                                "these are two-disk runs, so the figure is dominated by per-step overhead"),
         "Contact onset and end are the zero crossings of the overlap sampled every step "
@@ -256,9 +252,8 @@ def body(args):
         "starts and ends. When t_c/dt is a whole number (f = 0) the onset and end errors of the rebound cancel "
         "and it looks third order; the other end shifts show the true second order.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -50,13 +50,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE.parent / "dem_impact"))
-import demkit  # noqa: E402
-from harness import cli, figures, report, runner  # noqa: E402
+from harness import Case, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "dem_oblique_impact"
 TITLE = "DEM: oblique impact with friction on a wall (rebound velocity, spin, angle)"
 SCENE = HERE / "oblique_wall.toml"
 ANGLES_DEG = [0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 85, 89]
@@ -87,6 +84,7 @@ REFERENCE = {
               "937-960 (2009); Chung & Ooi, Granular Matter 13, 643-656 (2011), test 4; contact law: "
               "het-lbm-dem-paper section 2.1",
 }
+CASE = Case("dem_oblique_impact", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 R = 2.53e-4      # m
 RHO = 2650.0     # kg/m^3
@@ -107,21 +105,21 @@ def rigid_body(theta_deg, mu, e, k):
     return vt1, e * vn, w1, sliding                               # v_n' = e v_n
 
 
-def body(args):
+def body(case):
     scene = runner.read_scene(SCENE)
     kn_over_d = scene["dem"]["kn_over_d"]
     kn = kn_over_d * 2.0 * R                          # wall contact: kn = (kn/d) 2r
     variants, thr, runs_all, data = [], [], [], {}
-    for convention in CONVENTIONS[args.mode]:
-        m, inertia = demkit.mass_properties(convention, R, RHO)
+    for convention in CONVENTIONS[case.mode]:
+        m, inertia = dem.mass_properties(convention, R, RHO)
         k = inertia / (m * R * R)                    # k = I / (m r^2)
         t_c = math.pi * math.sqrt(m / kn)            # undamped wall contact: t_c = pi sqrt(m/kn)
         for key, (label, phi, e) in VARIANTS.items():
             mu = math.tan(math.radians(phi))
-            zeta = demkit.damping_ratio(e)
+            zeta = dem.damping_ratio(e)
             t_cd = t_c / math.sqrt(1.0 - zeta * zeta)  # damped half period pi / (w0 sqrt(1 - zeta^2))
             theta_c = math.degrees(math.atan(mu * (1.0 + e) * (1.0 + 1.0 / k)))  # rigid-body transition
-            for n in N_STEP[args.mode]:
+            for n in N_STEP[case.mode]:
                 rows, meas = [], []
                 worst = {"vt": 0.0, "w": 0.0, "angle": 0.0, "vn": 0.0}
                 for a in ANGLES_DEG:
@@ -130,9 +128,9 @@ def body(args):
                     rvt, rvn, rw, sliding = rigid_body(a, mu, e, k)
                     rangle = math.degrees(math.atan2(rvt, rvn))
                     err = {"vt": 0.0, "w": 0.0, "angle": 0.0, "vn": 0.0}
-                    for f in END_SHIFTS[args.mode]:   # worst over where the contact ends in the step
-                        out = args.work / f"{key}_{convention}_N{n}" / f"theta{a}_shift{f}"
-                        im = demkit.normal_impact(args.lbde, SCENE, out, True, R, vn, t_cd / (n - f), PHASE, n,
+                    for f in END_SHIFTS[case.mode]:   # worst over where the contact ends in the step
+                        out = case.work / f"{key}_{convention}_N{n}" / f"theta{a}_shift{f}"
+                        im = dem.normal_impact(case.lbde, SCENE, out, True, R, vn, t_cd / (n - f), PHASE, n,
                                                   sets={"dem.mass_convention": convention, "dem.friction_deg": phi,
                                                         "dem.restitution": e, "particles.0.velocity": [vt, -vn]})
                         runs_all.append(im.run)
@@ -170,11 +168,9 @@ def body(args):
                                           f"relative error of {qname}", worst[q] if n_slide else None,
                                           LIMIT_SLIDING))
                 data[(key, convention, n)] = (meas, mu, e, k, theta_c)
-
-    pngs, figs = {}, []
     th_fine = np.linspace(0.0, 89.0, 400)
     for key, (label, phi, e) in VARIANTS.items():
-        meas, mu, e, k, theta_c = data[(key, "disk", N_STEP[args.mode][0])]
+        meas, mu, e, k, theta_c = data[(key, "disk", N_STEP[case.mode][0])]
         ref = [rigid_body(a, mu, e, k) for a in th_fine]
         fig, axes = figures.plt.subplots(1, 3, figsize=(14.0, 4.2))
         x = [q["theta"] for q in meas]
@@ -195,23 +191,23 @@ def body(args):
             ax.set_title(title, fontsize=10)
             ax.grid(True, alpha=0.3)
         axes[0].legend(fontsize=7)
-        fig.suptitle(f"{label}, dt = t_c/{N_STEP[args.mode][0]}", fontsize=10)
-        pngs[f"oblique_{key}.png"] = figures.png_bytes(fig)
-        figs.append({"file": f"oblique_{key}.png", "caption": f"{label}: rebound tangential velocity, spin and "
+        fig.suptitle(f"{label}, dt = t_c/{N_STEP[case.mode][0]}", fontsize=10)
+        case.add_figure(f"oblique_{key}.png", fig,
+                        f"{label}: rebound tangential velocity, spin and "
                      "rebound angle of the disk against the incident angle (markers), with the rigid-body impulse "
                      "theory (solid: gross sliding, thresholds apply; dashed: rolling limit of a rigid contact, "
                      "for orientation only) and the sticking/sliding transition tan theta_c = mu (1+e)(1+1/k) "
                      "(dotted). Below the transition the compliant tangential spring stores and returns energy, "
-                     "so lbde departs from the rigid rolling limit, as Maw et al. (1976) describe."})
+                     "so lbde departs from the rigid rolling limit, as Maw et al. (1976) describe.")
 
     params = {"kn/d": f"{kn_over_d:g} N/m^2", "ks/kn": scene["dem"]["ks_over_kn"], "radius": f"{R:g} m",
               "density": f"{RHO:g} kg/m^3", "incident speed V": f"{V:g} m/s", "incident angles": str(ANGLES_DEG),
-              "N = t_c/dt (nominal)": str(N_STEP[args.mode]),
-              "end shifts f (dt = t_c/(N - f))": str(END_SHIFTS[args.mode]),
-              "mass conventions": str(CONVENTIONS[args.mode]),
+              "N = t_c/dt (nominal)": str(N_STEP[case.mode]),
+              "end shifts f (dt = t_c/(N - f))": str(END_SHIFTS[case.mode]),
+              "mass conventions": str(CONVENTIONS[case.mode]),
               "variants": "; ".join(f"{v[0]}" for v in VARIANTS.values())}
     notes = [
-        demkit.convention_note(CONVENTIONS[args.mode],
+        dem.convention_note(CONVENTIONS[case.mode],
                                "normal viscous dashpot of dem.restitution = e (e = 1: none) in the normal direction "
                                "only; no local damping", runs_all, "one-disk runs: per-step overhead dominates"),
         "Gross sliding is decided from the rigid-body criterion alone (tan theta >= mu (1+e)(1+1/k)), before any "
@@ -221,9 +217,8 @@ def body(args):
         "Spin sign: counter-clockwise positive. A disk sliding in +x on a wall below it is given negative spin "
         "by the friction at its bottom point.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

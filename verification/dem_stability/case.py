@@ -39,13 +39,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE.parent / "dem_impact"))
-import demkit  # noqa: E402
-from harness import cli, figures, report, runner  # noqa: E402
+from harness import Case, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "dem_stability"
 TITLE = "DEM: time-step refusal above the critical step and divergence detection"
 SCENE_PAIR, SCENE_PACK = HERE / "stab_pair.toml", HERE / "stab_packing.toml"
 REL_ABOVE = 1e-9                               # "just above": relative excess of the refused steps
@@ -76,6 +73,7 @@ REFERENCE = {
               "(2006), ch. I; critical DE step: paper section 2.1 (dt_DE below a critical step), O'Sullivan & Bray, "
               "Eng. Comput. 21, 278-303 (2004)",
 }
+CASE = Case("dem_stability", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 NAMED = re.compile(r"\bdisk \d+|\bcontact of disks? \d+")   # the engine's way of naming a particle or contact
 
@@ -103,7 +101,7 @@ def files_finite(out: Path):
     ok, names = True, []
     for p in sorted(Path(out).glob("*.csv")):
         names.append(p.name)
-        c = demkit.read_csv(p)
+        c = runner.read_csv(p)
         ok = ok and all(np.all(np.isfinite(v)) for v in c.values())
     s = Path(out) / "summary.json"
     if s.is_file():
@@ -114,20 +112,20 @@ def files_finite(out: Path):
     return ok, names
 
 
-def allowed(args, scene, tag, sets):
+def allowed(case, scene, tag, sets):
     """(dt_allowed, dt_crit) from summary.json of a zero-step run."""
-    r_ = demkit.run(args.lbde, scene, args.work / tag / "probe", {**sets, "run.steps": 0})
+    r_ = dem.run(case.lbde, scene, case.work / tag / "probe", {**sets, "run.steps": 0})
     return float(r_.summary["dem"]["dt_allowed"]), float(r_.summary["dem"]["dt_crit"])
 
 
-def refusal_tests(args, scene, tag, sets):
-    dt_allowed, dt_crit = allowed(args, scene, tag, sets)
+def refusal_tests(case, scene, tag, sets):
+    dt_allowed, dt_crit = allowed(case, scene, tag, sets)
     rows = []
     for name, dt, expect in (("dt = safety x dt_crit", dt_allowed, 0),
                              (f"dt = (1 + {REL_ABOVE:g}) safety x dt_crit", dt_allowed * (1.0 + REL_ABOVE), 2),
                              (f"dt = (1 + {REL_ABOVE:g}) dt_crit", dt_crit * (1.0 + REL_ABOVE), 2)):
-        out = args.work / tag / f"refuse_{len(rows)}"
-        rr = demkit.run_raw(args.lbde, scene, out, {**sets, "dem.dt": dt, "run.steps": 10})
+        out = case.work / tag / f"refuse_{len(rows)}"
+        rr = runner.run_raw(case.lbde, scene, out, {**sets, "dem.dt": dt, "run.steps": 10})
         lines = [ln for ln in rr.stderr.splitlines() if ln.strip()]
         names_key = len(lines) == 1 and "'dem.dt'" in lines[0]
         ok_summary = rr.summary is None or rr.summary.get("status") != "ok"
@@ -142,7 +140,7 @@ def divergence_row(label, rr, steps):
     fail = (rr.summary or {}).get("failure", {})
     text = " ".join(str(fail.get(k, "")) for k in ("where", "quantity"))
     ts_path = rr.out / "timeseries.csv"
-    rows_written = len(demkit.read_csv(ts_path)["step"]) if ts_path.is_file() else 0
+    rows_written = len(runner.read_csv(ts_path)["step"]) if ts_path.is_file() else 0
     finite, files = files_finite(rr.out)
     diverged = rr.returncode == 3 and (rr.summary or {}).get("status") == "diverged"
     step = fail.get("step")
@@ -155,43 +153,43 @@ def divergence_row(label, rr, steps):
             "steps": steps, "rr": rr}
 
 
-def body(args):
+def body(case):
     pair = runner.read_scene(SCENE_PAIR)
     p1 = pair["particles"][1]
-    m, _ = demkit.mass_properties(pair["dem"]["mass_convention"], p1["radius"], pair["dem"]["density"],
+    m, _ = dem.mass_properties(pair["dem"]["mass_convention"], p1["radius"], pair["dem"]["density"],
                                   pair["dem"]["thickness"])
     kn = pair["dem"]["kn_over_d"] * (pair["particles"][0]["radius"] + p1["radius"])  # kn = (kn/d)(r_0 + r_1)
     w = math.sqrt(kn / m)                          # bonded to a fixed disk: m* = m, w = sqrt(kn/m)
     dt_limit = 2.0 / w                             # velocity Verlet: stable iff w dt < 2
     pack = runner.read_scene(SCENE_PACK)
     r_pack = 2.53e-4
-    make_packing(args.work / "packing.csv", pack["domain"]["lx"], r_pack)
-    pack_sets = {"dem.particles_csv": str(args.work / "packing.csv")}
+    make_packing(case.work / "packing.csv", pack["domain"]["lx"], r_pack)
+    pack_sets = {"dem.particles_csv": str(case.work / "packing.csv")}
 
     # ---- A: refusal --------------------------------------------------------------------------
-    ref_pair, allowed_pair, crit_pair = refusal_tests(args, SCENE_PAIR, "pair", {})
-    ref_pack, allowed_pack, crit_pack = refusal_tests(args, SCENE_PACK, "packing", pack_sets)
+    ref_pair, allowed_pair, crit_pair = refusal_tests(case, SCENE_PAIR, "pair", {})
+    ref_pack, allowed_pack, crit_pack = refusal_tests(case, SCENE_PACK, "packing", pack_sets)
     refusals = ref_pair + ref_pack
 
     # ---- B: the exact limit of one spring ----------------------------------------------------------
     forced = []
     for wdt in W_DT_STABLE + W_DT_UNSTABLE:
-        rr = demkit.run_raw(args.lbde, SCENE_PAIR, args.work / "pair" / f"forced_wdt{wdt}",
+        rr = runner.run_raw(case.lbde, SCENE_PAIR, case.work / "pair" / f"forced_wdt{wdt}",
                             {"dem.dt": wdt / w, "dem.force_dt": True, "run.steps": STEPS_PAIR})
         row = divergence_row(f"pair, w dt = {wdt:g}", rr, STEPS_PAIR)
         row["wdt"] = wdt
         if (rr.out / "timeseries.csv").is_file():
-            ts = demkit.read_csv(rr.out / "timeseries.csv")
+            ts = runner.read_csv(rr.out / "timeseries.csv")
             row["kinetic_max_over_initial"] = float(ts["dem_kinetic"].max() / ts["dem_kinetic"][0])
             row["energy_history"] = (ts["step"], ts["dem_kinetic"] + ts["dem_elastic"])
         forced.append(row)
     # ---- C: an unstable packing -----------------------------------------------------------------
     for fct in PACKING_FACTORS:
-        rr = demkit.run_raw(args.lbde, SCENE_PACK, args.work / "packing" / f"forced_x{fct}",
+        rr = runner.run_raw(case.lbde, SCENE_PACK, case.work / "packing" / f"forced_x{fct}",
                             {**pack_sets, "dem.dt": fct * crit_pack, "dem.force_dt": True, "run.steps": STEPS_PACK})
         row = divergence_row(f"packing, dt = {fct:g} dt_crit", rr, STEPS_PACK)
         if (rr.out / "timeseries.csv").is_file():
-            ts = demkit.read_csv(rr.out / "timeseries.csv")
+            ts = runner.read_csv(rr.out / "timeseries.csv")
             row["energy_history"] = (ts["step"], ts["dem_kinetic"] + ts["dem_elastic"])
         forced.append(row)
 
@@ -236,8 +234,6 @@ def body(args):
                                   kinetic_max_over_initial=f.get("kinetic_max_over_initial"),
                                   message=f["message"][:300]) for f in forced]},
     ]
-
-    pngs, figs = {}, []
     fig, axes = figures.plt.subplots(1, 2, figsize=(12.0, 4.4))
     for f in forced:
         if "energy_history" not in f:
@@ -259,14 +255,14 @@ def body(args):
         ax.set_xlabel("step [-]")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
-    pngs["forced.png"] = figures.png_bytes(fig)
-    figs.append({"file": "forced.png", "caption": (
+    case.add_figure("forced.png", fig,
+                    (
         "Total energy (timeseries.csv) of the forced runs over their first 60 steps, up to the last row written. "
         "Left: below w dt = 2 the total swings (the elastic part reaches up to 1/(1 - (w dt/2)^2) times the initial "
         "energy, the kinetic part never exceeds it) but stays bounded; above, it grows geometrically and the run "
         "is stopped within a few steps. Right: the packing relative to the energy of row 1 (row 0 lacks the "
         "initial elastic energy, see the notes); at 1.5 dt_crit it runs on (friction dissipates the released "
-        "prestress).")})
+        "prestress)."))
 
     params = {"pair: kn, m, w, exact limit 2/w": f"{kn:.4g} N/m, {m:.4g} kg, {w:.4g} rad/s, {dt_limit:.5g} s",
               "pair: engine dt_crit, dt_allowed": f"{crit_pair:.5g} s, {allowed_pair:.5g} s",
@@ -278,7 +274,7 @@ def body(args):
     runs_ok += [f["rr"] for f in stable if f["rr"].summary and "dem_disk_steps_per_s" in f["rr"].summary]
     unnamed = [f for f in diverged if not f["named"]]
     notes = [
-        demkit.convention_note("disk", "none (dem.restitution = 1, dem.local_damping = 0); the packing has "
+        dem.convention_note("disk", "none (dem.restitution = 1, dem.local_damping = 0); the packing has "
                                "friction (Phi = 20 deg, ks/kn = 0.4), the spring none", runs_ok,
                                "small systems, overhead-dominated"),
         "The engine's bound is conservative by design (any packing of these disks, each with its largest possible "
@@ -299,9 +295,8 @@ def body(args):
                      "engine's DivergenceError carries where/index/other/value but lbde passes on only its text. "
                      "The case fails on this criterion until the engine names the disk (largest kinetic energy) in "
                      "that check and the summary carries the structured fields.")
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -49,11 +49,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "disk_drag"
 TITLE = "Disk in a channel: drag, lift and pressure drop (Schaefer & Turek 2D-1)"
 SCENE = HERE / "disk_drag.toml"
 RESOLUTIONS = {"gate": [10, 20], "full": [10, 20, 40]}  # N = D / h; N = 40 costs ~1.5 min per scheme
@@ -85,6 +84,7 @@ REFERENCE = {
               "Lallemand, Phys. Fluids 13 (2001) 3452; Ladd, J. Fluid Mech. 271 (1994) 285; Mei, Yu, "
               "Shyy & Luo, Phys. Rev. E 65 (2002) 041203",
 }
+CASE = Case("disk_drag", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def u_lattice(n: int) -> float:
@@ -124,10 +124,10 @@ def surface_pressure(f: runner.Fields, xs: float, ys: float, side: int, reach: f
 
 
 def measure(run, n, lp, geo) -> dict:
-    forces = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
+    forces = runner.read_csv(run.out / "hydro_forces.csv")
     w = lp["window"]
     q = 0.5 * geo["rho"] * geo["Umean"] ** 2 * geo["D"] * geo["thickness"]  # C = F / q
-    fx, fy = forces[:, 3], forces[:, 4]                                      # two-step averaged (paper 2.2)
+    fx, fy = forces["fx"], forces["fy"]                                      # two-step averaged (paper 2.2)
     cd, cl = fx[-w:].mean() / q, fy[-w:].mean() / q
     cd_prev = fx[-2 * w:-w].mean() / q
     lat = run.summary["lattice"]
@@ -137,31 +137,31 @@ def measure(run, n, lp, geo) -> dict:
     return {"error": abs(cd / CD_REF - 1.0), "C_D": float(cd), "C_L": float(cl),
             "C_L_err": abs(cl / CL_REF - 1.0), "dp_Pa": dp, "dp_err": abs(dp / DP_REF - 1.0),
             "settle": abs(cd - cd_prev) / cd, "lambda": lp["lambda"], "u_lattice": lp["u"],
-            "t": forces[:, 1], "cd_t": fx / q}
+            "t": forces["time"], "cd_t": fx / q}
 
 
-def run_one(args, scheme, n, geo, time=RUN_TIME, tag="", extra=None):
+def run_one(case, scheme, n, geo, time=RUN_TIME, tag="", extra=None):
     lp = lattice_params(n, geo)
     sets = {"domain.nx": 22 * n, "collision.lambda": lp["lambda"], "coupling.bounce_back": scheme,
             "run.time": time, "output.mean_last": lp["window"] + lp["window"] % 2, **(extra or {})}
     # No time limit: D/h = 80 takes 10-15 minutes on one core (more on a loaded machine).
-    run = runner.run_scene(args.lbde, SCENE, args.work / f"{scheme}{tag}" / f"N{n}", sets,
-                           threads=args.threads or 1, load_fields=False, timeout_s=None)
+    run = runner.run_scene(case.lbde, SCENE, case.work / f"{scheme}{tag}" / f"N{n}", sets,
+                           threads=case.threads or 1, load_fields=False, timeout_s=None)
     return run, measure(run, n, lp, geo)
 
 
-def body(args):
+def body(case):
     sc = runner.read_scene(SCENE)
     geo = {"D": 2 * sc["particles"][0]["radius"], "Um": sc["boundary"]["left"]["velocity"][0],
            "nu": sc["fluid"]["nu"], "rho": sc["fluid"]["rho0"], "lx": sc["domain"]["lx"],
            "thickness": sc["coupling"]["thickness"]}
     geo["Umean"] = 2.0 * geo["Um"] / 3.0  # mean of the parabola
-    ns = RESOLUTIONS[args.mode] + (EXTENDED if args.mode == "full" and args.extended else [])
+    ns = RESOLUTIONS[case.mode] + (EXTENDED if case.mode == "full" and case.extended else [])
     results = {}
     for scheme, label in SCHEMES:
         runs, meas = [], []
         for n in ns:
-            run, m = run_one(args, scheme, n, geo)
+            run, m = run_one(case, scheme, n, geo)
             runs.append(run)
             meas.append(m)
         results[scheme] = (label, runs, meas)
@@ -184,38 +184,36 @@ def body(args):
                           settle, SETTLE_LIMIT))
 
     notes = []
-    if args.mode == "gate":
+    if case.mode == "gate":
         notes.append("Gate mode runs D/h = 10 and 20 only (D/h = 40 costs about 1.5 minutes per scheme); "
                      "the D/h = 40 thresholds (simple <= 2.5 %, Bouzidi <= 0.5 %) are checked in full mode.")
     else:
         if 80 not in ns:
             notes.append("D/h = 80 (10-15 minutes per scheme) runs with `ci/report --full` (--extended) only.")
         # Two checks of the set-up, reported only: the run time and the outlet pressure level.
-        _, long_run = run_one(args, "bouzidi", 10, geo, time=3 * RUN_TIME, tag="_long")
+        _, long_run = run_one(case, "bouzidi", 10, geo, time=3 * RUN_TIME, tag="_long")
         c10 = results["bouzidi"][2][0]["C_D"]
         notes.append(f"Run-time check (Bouzidi, D/h = 10): C_D = {long_run['C_D']:.6f} after "
                      f"{3 * RUN_TIME:g} s against {c10:.6f} after {RUN_TIME:g} s, a relative change of "
                      f"{abs(long_run['C_D'] / c10 - 1):.2e}.")
         shift = -sc["boundary"]["right"]["pressure"]
-        _, p0 = run_one(args, "bouzidi", 20, geo, tag="_p0", extra={
+        _, p0 = run_one(case, "bouzidi", 20, geo, tag="_p0", extra={
             "boundary.right.pressure": 0.0, "fluid.pressure": sc["fluid"]["pressure"] + shift})
         c20 = results["bouzidi"][2][ns.index(20)]["C_D"]
         notes.append(f"Outlet-pressure check (Bouzidi, D/h = 20): with the outlet at 0 Pa instead of "
                      f"{-shift:g} Pa, C_D = {p0['C_D']:.6f} (error {p0['error']:.3e}) against {c20:.6f} "
                      f"(error {results['bouzidi'][2][ns.index(20)]['error']:.3e}); dp = {p0['dp_Pa']:.6f} Pa "
                      "against the same dp up to the compressibility of the lattice fluid.")
-
-    pngs, figs = {}, []
-    pngs["convergence.png"] = figures.png_bytes(figures.convergence_figure(
+    case.add_figure("convergence.png", figures.convergence_figure(
         conv, xlabel="D / h (lattice nodes across the disk) [-]",
         ylabel="|C_D - C_D,ref| / C_D,ref [-]", guide_order=2.0,
-        title="Drag coefficient error against resolution"))
-    figs.append({"file": "convergence.png", "caption": "Relative C_D error against D/h (log-log) for "
-                 "both disk boundaries, least-squares slopes in the legend, slope -2 guide."})
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
-        work, ylabel="|C_D - C_D,ref| / C_D,ref [-]", title="Work-precision: C_D error against wall time"))
-    figs.append({"file": "work_precision.png", "caption": "C_D error against the solver's wall time "
-                 "(single thread) for each resolution, one line per boundary scheme."})
+        title="Drag coefficient error against resolution"),
+                    "Relative C_D error against D/h (log-log) for "
+                 "both disk boundaries, least-squares slopes in the legend, slope -2 guide.")
+    case.add_figure("work_precision.png", figures.work_precision_figure(
+        work, ylabel="|C_D - C_D,ref| / C_D,ref [-]", title="Work-precision: C_D error against wall time"),
+                    "C_D error against the solver's wall time "
+                 "(single thread) for each resolution, one line per boundary scheme.")
 
     fig, ax = figures._new("C_L and pressure-difference errors")
     for k, (scheme, (label, runs, meas)) in enumerate(results.items()):
@@ -226,9 +224,9 @@ def body(args):
     ax.set_xlabel("D / h (lattice nodes across the disk) [-]")
     ax.set_ylabel("relative error [-]")
     ax.legend(fontsize=8)
-    pngs["lift_pressure.png"] = figures.png_bytes(fig)
-    figs.append({"file": "lift_pressure.png", "caption": "Relative errors of the lift coefficient C_L "
-                 "and of the front-rear pressure difference dp against D/h."})
+    case.add_figure("lift_pressure.png", fig,
+                    "Relative errors of the lift coefficient C_L "
+                 "and of the front-rear pressure difference dp against D/h.")
 
     fig, ax = figures._new(f"Drag coefficient history at D/h = {ns[-1]}")
     for k, (scheme, (label, runs, meas)) in enumerate(results.items()):
@@ -241,10 +239,10 @@ def body(args):
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("C_D = 2 F_x / (rho U_mean^2 D) [-]")
     ax.legend(fontsize=8)
-    pngs["history.png"] = figures.png_bytes(fig)
-    figs.append({"file": "history.png", "caption": f"C_D(t) at D/h = {ns[-1]} (two-step averaged force "
+    case.add_figure("history.png", fig,
+                    f"C_D(t) at D/h = {ns[-1]} (two-step averaged force "
                  "of every LB step): the start rings as the quarter-wave acoustic mode between the Zou-He "
-                 "sides; the steady value is the mean over the last acoustic period (shaded)."})
+                 "sides; the steady value is the mean over the last acoustic period (shaded).")
 
     params = {"channel": f"{geo['lx']:g} m x {sc['domain']['ly']:g} m", "D": f"{geo['D']:g} m",
               "disk centre": "(0.2, 0.2) m", "Um (peak inflow)": f"{geo['Um']:g} m/s",
@@ -254,7 +252,7 @@ def body(args):
               "lattice peak inflow u = Um dt/h": ", ".join(f"N={n}: {u_lattice(n):g}" for n in ns),
               "lambda": ", ".join(f"N={n}: {lattice_params(n, geo)['lambda']:.4g}" for n in ns),
               "run time T": f"{RUN_TIME:g} s", "outlet gauge pressure": f"{sc['boundary']['right']['pressure']:g} Pa",
-              "threads": args.threads or 1}
+              "threads": case.threads or 1}
     notes += [
         "Force: the momentum-exchange sum over the disk's boundary links, F = sum (f_k(t+) + "
         "f_opp(k)(t+1)) e_k (Ladd 1994; Mei et al. 2002), which for simple bounce-back is the paper's "
@@ -276,9 +274,8 @@ def body(args):
         "large forces (C_L / C_D ~ 0.2 %) and converges irregularly with the staircase of simple "
         "bounce-back.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

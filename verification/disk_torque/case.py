@@ -55,11 +55,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import cli, figures, report, runner  # noqa: E402
+from harness import Case, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "disk_torque"
 RUNS_LONG = True  # the longest case of ci/report: verification/run_all.py starts it first
 TITLE = "Rotating disk in a periodic box: torque convergence and symmetric zero force"
 SCENE = HERE / "disk_torque.toml"
@@ -93,43 +92,44 @@ REFERENCE = {
               "Validation in Computational Science and Engineering (1998); Ladd, J. Fluid Mech. 271 (1994) 285 "
               "(hydrodynamic radius of bounce-back disks)",
 }
+CASE = Case("disk_torque", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
-def run_one(args, scheme: str, n):
+def run_one(case, scheme: str, n):
     every = int(20 * n * n)  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
     nx = int(round(8 * n))
     assert nx == 8 * n and nx % 2 == 0, n  # the disk centre on a cell centre of the lattice
-    run = runner.run_scene(args.lbde, SCENE, args.work / scheme / f"N{n}",
+    run = runner.run_scene(case.lbde, SCENE, case.work / scheme / f"N{n}",
                            {"domain.nx": nx, "coupling.bounce_back": scheme, "run.check_every": every,
-                            "output.monitor_every": every}, threads=args.threads or 1, load_fields=False,
+                            "output.monitor_every": every}, threads=case.threads or 1, load_fields=False,
                            timeout_s=None)
-    a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
-    return run, abs(float(a[-1, 5])), float(np.hypot(a[-1, 3], a[-1, 4]))
+    a = runner.read_csv(run.out / "hydro_forces.csv")
+    return run, abs(float(a["torque"][-1])), float(np.hypot(a["fx"][-1], a["fy"][-1]))
 
 
-def run_sequence(args, scheme: str, ns: list):
+def run_sequence(case, scheme: str, ns: list):
     """Steady torque |T| and net force |F| for each R/h; the runs. The runs are independent:
     LBDE_CASE_JOBS of them at a time (verification/run_all.py sets it for this long case), the
     largest first."""
     jobs = max(1, int(os.environ.get("LBDE_CASE_JOBS", "1")))
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {n: pool.submit(run_one, args, scheme, n) for n in sorted(ns, reverse=True)}
+        futures = {n: pool.submit(run_one, case, scheme, n) for n in sorted(ns, reverse=True)}
         done = [futures[n].result() for n in ns]
     return [d[0] for d in done], np.asarray([d[1] for d in done]), np.asarray([d[2] for d in done])
 
 
-def body(args):
+def body(case):
     sc = runner.read_scene(SCENE)
     p = sc["particles"][0]
     R, omega = p["radius"], p["omega"]
     nu, rho = sc["fluid"]["nu"], sc["fluid"]["rho0"]
     thick = sc["coupling"]["thickness"]
     t_ref = 4.0 * math.pi * rho * nu * omega * R**2 * thick  # unbounded cylinder, Batchelor (1967) 4.5
-    ns_b = RESOLUTIONS[args.mode]
-    octaves = [octave_resolutions(k, args.mode) for k in range(OCTAVES[args.mode])]
+    ns_b = RESOLUTIONS[case.mode]
+    octaves = [octave_resolutions(k, case.mode) for k in range(OCTAVES[case.mode])]
     ns_s = [n for octave in octaves for n in octave]
-    seq = {"bouzidi": (ns_b, *run_sequence(args, "bouzidi", ns_b)),
-           "simple": (ns_s, *run_sequence(args, "simple", ns_s))}
+    seq = {"bouzidi": (ns_b, *run_sequence(case, "bouzidi", ns_b)),
+           "simple": (ns_s, *run_sequence(case, "simple", ns_s))}
 
     # Bouzidi: pair-wise orders and the Richardson extrapolant of the three finest resolutions.
     _, runs_b, t_b, _ = seq["bouzidi"]
@@ -158,12 +158,12 @@ def body(args):
             if scheme == "bouzidi":
                 x["order_of_changes"] = pair_b[i]
             else:
-                x["octave"] = i // len(OCTAVE_STEPS[args.mode])
+                x["octave"] = i // len(OCTAVE_STEPS[case.mode])
             x.update({"|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"])})
             extras.append(x)
         rows = report.make_rows(ns, errors, runs, extras, with_orders=False)
         variants.append({"name": f"{LABELS[scheme]} (error: against the Bouzidi extrapolant)", "rows": rows})
-    m = len(OCTAVE_STEPS[args.mode])
+    m = len(OCTAVE_STEPS[case.mode])
     octave_runs = [runs_s[k * m:(k + 1) * m] for k in range(len(octaves))]
     octave_rows = [report.make_row(octaves[k][0], rms[k], oct_orders[k - 1] if k else None,
                                    **{"R/h range": f"{octaves[k][0]}..{octaves[k][-1]}",
@@ -180,8 +180,6 @@ def body(args):
                            f"{octaves[-2][0]}..{octaves[-2][-1]} to {octaves[-1][0]}..{octaves[-1][-1]}",
                            p_s, ORDER_MIN))
     thr.append(th.at_most("max over runs of |F| / (|T| / R) (zero by symmetry)", max_force, FORCE_LIMIT))
-
-    pngs, figs = {}, []
     fig, ax = figures._new("Torque error against resolution")
     e_b = np.abs(t_b / t_inf - 1.0)
     ax.loglog(ns_b[:-1], np.maximum(e_b[:-1], 1e-16), "o-", mfc="none", label=LABELS["bouzidi"])
@@ -192,11 +190,11 @@ def body(args):
     ax.set_xlabel("R / h (lattice nodes per radius) [-]")
     ax.set_ylabel("|T_N / T_inf - 1| [-]")
     ax.legend(fontsize=7)
-    pngs["convergence.png"] = figures.png_bytes(fig)
-    figs.append({"file": "convergence.png", "caption": "Deviation of the steady torque from the Bouzidi "
+    case.add_figure("convergence.png", fig,
+                    "Deviation of the steady torque from the Bouzidi "
                  "sequence's Richardson extrapolant T_inf (log-log). Bouzidi converges smoothly (its finest "
                  "point is omitted: it is close to T_inf by construction); simple bounce-back scatters "
-                 "with the staircase, and its octave RMS falls at first order (slope -1 guide)."})
+                 "with the staircase, and its octave RMS falls at first order (slope -1 guide).")
     fig, ax = figures._new("Torque against resolution")
     for k, scheme in enumerate(seq):
         ns, _, t, _ = seq[scheme]
@@ -207,16 +205,16 @@ def body(args):
     ax.set_xlabel("R / h (lattice nodes per radius) [-]")
     ax.set_ylabel("|T| / (4 pi mu Omega R^2) [-]")
     ax.legend(fontsize=7)
-    pngs["torque.png"] = figures.png_bytes(fig)
-    figs.append({"file": "torque.png", "caption": "Steady torque over the unbounded-fluid value against R/h, "
-                 "with the extrapolated limit; the periodic box raises the torque by ~5 %."})
+    case.add_figure("torque.png", fig,
+                    "Steady torque over the unbounded-fluid value against R/h, "
+                 "with the extrapolated limit; the periodic box raises the torque by ~5 %.")
     work = [{"label": LABELS[s], "wall": [r.summary["wall_time_s"] for r in seq[s][1]],
              "error": list(np.maximum(np.abs(seq[s][2] / t_inf - 1.0), 1e-16))} for s in seq]
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
-        work, ylabel="|T - T_inf| / T_inf [-]", title="Work-precision of the torque"))
-    figs.append({"file": "work_precision.png", "caption": "Deviation from the Bouzidi extrapolant against the "
+    case.add_figure("work_precision.png", figures.work_precision_figure(
+        work, ylabel="|T - T_inf| / T_inf [-]", title="Work-precision of the torque"),
+                    "Deviation from the Bouzidi extrapolant against the "
                  "wall time to steady state (single thread). The finest Bouzidi point is close to T_inf by "
-                 "construction."})
+                 "construction.")
 
     params = {"R": f"{R:g} m", "L = 8 R (periodic box)": f"{sc['domain']['lx']:g} m", "Omega": f"{omega:g} rad/s",
               "nu": f"{nu:g} m^2/s", "rho": f"{rho:g} kg/m^3", "Re = Omega R^2 / nu": omega * R**2 / nu,
@@ -234,9 +232,8 @@ def body(args):
         "The force is zero to round-off: the solid map, the link set and the surface velocities are "
         "quarter-turn symmetric about the box centre; only the summation order breaks the symmetry.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -39,11 +39,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "free_disk"
 TITLE = "Free disk carried by a uniform flow: terminal velocity, smooth trajectory, sub-cycling"
 SCENE = HERE / "free_disk.toml"
 CONTACT = HERE / "free_disk_contact.toml"
@@ -68,30 +67,29 @@ REFERENCE = {
               "(Swope, Andersen, Berens & Wilson, J. Chem. Phys. 76 (1982) 637), second order; momentum "
               "conservation of the periodic box",
 }
+CASE = Case("free_disk", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def load(run):
-    p = np.loadtxt(run.out / "particles_series.csv", delimiter=",", skiprows=1, ndmin=2)
-    f = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
-    ts = np.loadtxt(run.out / "timeseries.csv", delimiter=",", skiprows=1, ndmin=2)
-    cols = open(run.out / "timeseries.csv").readline().strip().split(",")
-    disk = p[p[:, 2] == 0]
-    return {"step": disk[:, 0], "x": disk[:, 3], "y": disk[:, 4], "vx": disk[:, 5], "vy": disk[:, 6],
-            "omega": disk[:, 7], "f": f[f[:, 2] == 0], "ts": ts, "cols": cols}
+    p = runner.read_csv(run.out / "particles_series.csv")
+    f = runner.read_csv(run.out / "hydro_forces.csv")
+    disk = p["id"] == 0
+    return {**{k: p[k][disk] for k in ("step", "x", "y", "vx", "vy", "omega")},
+            "f": {k: v[f["disk"] == 0] for k, v in f.items()}, "ts": runner.read_csv(run.out / "timeseries.csv")}
 
 
-def body(args):
+def body(case):
     sc = runner.read_scene(SCENE)
     pd = sc["particles"][0]
     R, rho_s = pd["radius"], sc["dem"]["density"]
     U0 = sc["fluid"]["velocity"][0]
     m = rho_s * math.pi * R**2 * 1.0      # "disk" mass convention, thickness 1 m (dem.thickness)
     inertia = 0.5 * m * R**2              # I = m r^2 / 2
-    thr_list, variants, pngs, figs, notes = [], [], {}, [], []
-    threads = args.threads or 1
+    thr_list, variants, notes = [], [], []
+    threads = case.threads or 1
 
     def run(scene, tag, sets):
-        return runner.run_scene(args.lbde, scene, args.work / tag, sets, threads=threads, load_fields=False)
+        return runner.run_scene(case.lbde, scene, case.work / tag, sets, threads=threads, load_fields=False)
 
     main = run(SCENE, "avg_on", {"coupling.average_two_steps": True})
     raw = run(SCENE, "avg_off", {"coupling.average_two_steps": False})
@@ -99,11 +97,11 @@ def body(args):
     res = {}
     for tag, r in (("two-step average (paper 2.2)", main), ("no average", raw)):
         d = load(r)
-        ts, cols = d["ts"], d["cols"]
-        u_f = ts[-1, cols.index("momentum_x")] / ts[-1, cols.index("mass")]  # fluid nodes only
+        ts = d["ts"]
+        u_f = ts["momentum_x"][-1] / ts["mass"][-1]  # fluid nodes only
         slip = (u_f - d["vx"][-1]) / U0
         f = d["f"]                                   # rows: steps 1..N
-        fx_app, fx_step, tq_app = f[:, 3], f[:, 6], f[:, 5]
+        fx_app, fx_step, tq_app = f["fx"], f["fx_step"], f["torque"]
         dv = np.diff(d["vx"])                        # v(s) - v(s-1), s = 1..N
         dw = np.diff(d["omega"])
         newton = np.max(np.abs(m * dv - fx_app * dt)) / np.max(np.abs(fx_app * dt))
@@ -153,27 +151,27 @@ def body(args):
     fig, ax = figures._new("Free disk velocity")
     ax.plot(t, d["vx"] * 1e3, lw=1.2, label="disk v_x, two-step average")
     ax.plot(t, res["no average"]["d"]["vx"] * 1e3, lw=0.8, ls="--", label="disk v_x, no average")
-    ts, cols = d["ts"], d["cols"]
-    ax.plot(ts[:, 1], ts[:, cols.index("momentum_x")] / ts[:, cols.index("mass")] * 1e3, "k:",
+    ts = d["ts"]
+    ax.plot(ts["time"], ts["momentum_x"] / ts["mass"] * 1e3, "k:",
             label="fluid mean velocity (momentum / mass)")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("velocity [mm/s]")
     ax.legend(fontsize=8)
-    pngs["velocity.png"] = figures.png_bytes(fig)
-    figs.append({"file": "velocity.png", "caption": f"Disk velocity against the fluid's mean velocity; final "
-                 f"slip {a['slip']:.2e} U0."})
+    case.add_figure("velocity.png", fig,
+                    f"Disk velocity against the fluid's mean velocity; final "
+                 f"slip {a['slip']:.2e} U0.")
     fig, ax = figures._new("Hydrodynamic force, steps 3000-3400")
     f = d["f"]
-    sel = (f[:, 0] >= 3000) & (f[:, 0] < 3400)
-    ax.plot(f[sel, 1], f[sel, 6] * 1e6, color="0.6", lw=0.7, label="per LB step (fx_step)")
-    ax.plot(f[sel, 1], f[sel, 3] * 1e6, lw=1.2, label="applied: two-step average (fx)")
+    sel = (f["step"] >= 3000) & (f["step"] < 3400)
+    ax.plot(f["time"][sel], f["fx_step"][sel] * 1e6, color="0.6", lw=0.7, label="per LB step (fx_step)")
+    ax.plot(f["time"][sel], f["fx"][sel] * 1e6, lw=1.2, label="applied: two-step average (fx)")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("F_x [uN]")
     ax.legend(fontsize=8)
-    pngs["force.png"] = figures.png_bytes(fig)
-    figs.append({"file": "force.png", "caption": "Force on the free disk over 400 LB steps: the per-step force "
+    case.add_figure("force.png", fig,
+                    "Force on the free disk over 400 LB steps: the per-step force "
                  "jumps when a node is covered or uncovered; the applied (averaged) force jumps half as much. "
-                 f"Ratio of the largest jumps: {a['jump_ratio']:.3f}."})
+                 f"Ratio of the largest jumps: {a['jump_ratio']:.3f}.")
     fig, ax = figures._new("Contact: trajectories for n sub-steps")
     for n in SUBSTEPS:
         tr = traj[n]
@@ -181,20 +179,20 @@ def body(args):
     ax.set_xlabel("(x - x0) / R [-]")
     ax.set_ylabel("(y - y0) / R [-]")
     ax.legend(fontsize=8)
-    pngs["contact.png"] = figures.png_bytes(fig)
-    figs.append({"file": "contact.png", "caption": "Path of the free disk carried into the fixed disk, for each "
-                 "number of DE sub-steps per LB step."})
-    pngs["convergence.png"] = figures.png_bytes(figures.convergence_figure(
+    case.add_figure("contact.png", fig,
+                    "Path of the free disk carried into the fixed disk, for each "
+                 "number of DE sub-steps per LB step.")
+    case.add_figure("convergence.png", figures.convergence_figure(
         [{"label": "max_t |x_n - x_2n| / R", "N": SUBSTEPS[:-1], "error": diffs, "order": order}],
         xlabel="DE sub-steps per LB step n [-]", ylabel="trajectory change / R [-]", guide_order=2.0,
-        title="Sub-cycling convergence with a contact"))
-    figs.append({"file": "convergence.png", "caption": "Change of the trajectory when n doubles (log-log), "
-                 "with the velocity Verlet slope -2 guide."})
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
+        title="Sub-cycling convergence with a contact"),
+                    "Change of the trajectory when n doubles (log-log), "
+                 "with the velocity Verlet slope -2 guide.")
+    case.add_figure("work_precision.png", figures.work_precision_figure(
         [{"label": "contact run, n = 2..16", "wall": [con[n].summary["wall_time_s"] for n in SUBSTEPS[:-1]],
-          "error": diffs}], ylabel="max_t |x_n - x_2n| / R [-]", title="Work-precision of the sub-cycling"))
-    figs.append({"file": "work_precision.png", "caption": "Trajectory change against the wall time of the run "
-                 "with n sub-steps (the DE cost grows with n, the LB cost does not)."})
+          "error": diffs}], ylabel="max_t |x_n - x_2n| / R [-]", title="Work-precision of the sub-cycling"),
+                    "Trajectory change against the wall time of the run "
+                 "with n sub-steps (the DE cost grows with n, the LB cost does not).")
 
     params = {"R": f"{R:g} m (8 h)", "disk density": f"{rho_s:g} kg/m^3", "box": f"{sc['domain']['lx']:g} m, periodic",
               "U0": f"{U0:g} m/s", "nu": f"{sc['fluid']['nu']:g} m^2/s", "Re = 2 R U0 / nu": 2 * R * U0 / sc["fluid"]["nu"],
@@ -208,9 +206,8 @@ def body(args):
         + ". The slow oscillation of the velocity is the acoustic mode of the periodic box excited by the "
         "impulsive start (period L / c_s), not a coupling artefact.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr_list, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr_list, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

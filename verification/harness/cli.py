@@ -6,13 +6,10 @@
 --extended (or LBDE_EXTENDED=1, set by `ci/report --full`) adds to full mode the runs too long for
 the default report (e.g. the finest resolution of a sweep); a case without such runs ignores it.
 
-`execute(case, title, reference, body, baseline=POLICY)` parses the arguments, calls body(args) ->
-(result, pngs, notes), compares the result's figures with the case's committed baseline for the mode
-(baseline.py; POLICY holds the case's regression tolerances and the file, by default baseline.json
-beside case.py), writes the report, prints one verdict line per threshold and one line per figure
-worse or better than its baseline, and returns the exit status: 0 iff every threshold passes and no
-figure is worse than its baseline beyond its tolerance (a case without a baseline file is not
-compared and says so). A solver failure still writes a failing report.
+Case.main (case.py) parses these arguments, runs the case's body and applies its baseline: the
+figures are compared with the case's committed baseline for the mode (baseline.py; the case's
+Policy holds its regression tolerances and the file, by default baseline.json beside case.py; a
+case without a baseline file is not compared and says so).
 
 --update-baseline (or LBDE_UPDATE_BASELINES=1) writes the run's figures as the mode's baseline and
 prints what changed, only if every threshold passes; --baseline FILE compares with (or updates)
@@ -22,14 +19,9 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
-import sys
-import tempfile
-import traceback
 from pathlib import Path
 
 from . import baseline as bl
-from . import report, runner, thresholds
 
 
 def parse_args(description: str, argv=None) -> argparse.Namespace:
@@ -85,36 +77,3 @@ def apply_baseline(case: str, result: dict, policy, mode: str, path=None, update
     if cmp["regressions"]:
         result["verdict"] = "fail"
     return out + bl.lines(cmp)
-
-
-def execute(case: str, title: str, reference: dict, body, argv=None, doc: str = "",
-            baseline=None) -> int:
-    args = parse_args(doc.strip().splitlines()[0] if doc else title, argv)
-    tmp = None
-    if args.work:
-        args.work = Path(args.work).resolve()
-        args.work.mkdir(parents=True, exist_ok=True)
-    else:
-        tmp = tempfile.mkdtemp(prefix=f"lbde-{case}-")
-        args.work = Path(tmp)
-    try:
-        args.lbde = runner.lbde_path(args.lbde)
-        result, pngs, notes = body(args)
-    except Exception as exc:  # a crash or solver failure is a failing case, with a report
-        traceback.print_exc()
-        fail = thresholds.equal_to("case ran to completion (1 = yes)", 0.0, 1.0)
-        result = report.make_result(case, title, reference, {}, [], [fail], [], args.mode)
-        pngs, notes = {}, [f"The case did not complete: {type(exc).__name__}: {exc}"]
-    finally:
-        if tmp:
-            shutil.rmtree(tmp, ignore_errors=True)
-    base_lines = apply_baseline(case, result, baseline, baseline_mode(args), args.baseline,
-                                args.update_baseline)
-    folder = report.write_report(result, pngs, args.reports, notes)
-    for t in result["thresholds"]:
-        print(f"[{case}] {thresholds.verdict_line(t)}")
-    for line in base_lines:
-        print(f"[{case}] {line}")
-    print(f"[{case}] verdict {result['verdict'].upper()} -> {folder / 'report.html'}")
-    sys.stdout.flush()
-    return 0 if result["verdict"] == "pass" else 1

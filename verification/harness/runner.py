@@ -13,7 +13,9 @@ import json
 import math
 import os
 import subprocess
+import time
 import tomllib
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,6 +63,30 @@ def toml_literal(value) -> str:
     raise TypeError(f"cannot write {type(value).__name__} as a TOML literal")
 
 
+def read_csv(path, error=None) -> dict:
+    """A numeric CSV written by lbde (a header line, then rows) as {column: float array}; a
+    header-only file gives empty arrays. The one reader of lbde's CSV outputs (timeseries.csv,
+    particles_*.csv, hydro_forces.csv, fields_*.csv), for the cases, the benchmark's user runs and
+    the HET analysis. A missing file, a missing header or a row of another width raises `error`
+    (default SolverError)."""
+    error = error or SolverError
+    path = Path(path)
+    if not path.is_file():
+        raise error(f"{path}: missing")
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    if not header or header == [""]:
+        raise error(f"{path}: no header line")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # "input contained no data": a header-only file
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.size == 0:
+        data = np.zeros((0, len(header)))
+    if data.shape[1] != len(header):
+        raise error(f"{path}: {data.shape[1]} columns, header has {len(header)}")
+    return {name: data[:, k] for k, name in enumerate(header)}
+
+
 @dataclass
 class Fields:
     """Final fields on the (ny, nx) node grid, indexed [j, i]; SI units."""
@@ -75,14 +101,14 @@ class Fields:
 
     @classmethod
     def from_csv(cls, path: Path, nx: int, ny: int) -> "Fields":
-        with open(path) as f:
-            header = f.readline().strip().split(",")
+        data = read_csv(path)
+        header = list(data)
         if tuple(header[: len(FIELD_COLUMNS)]) != FIELD_COLUMNS:
             raise SolverError(f"{path}: unexpected header {header}")
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-        if data.shape[0] != nx * ny:
-            raise SolverError(f"{path}: {data.shape[0]} rows, expected nx*ny = {nx * ny}")
-        cols = {name: data[:, k].reshape(ny, nx) for k, name in enumerate(FIELD_COLUMNS)}
+        rows = len(data["x"])
+        if rows != nx * ny:
+            raise SolverError(f"{path}: {rows} rows, expected nx*ny = {nx * ny}")
+        cols = {name: data[name].reshape(ny, nx) for name in FIELD_COLUMNS}
         cols["solid"] = cols["solid"].astype(bool)
         return cls(**cols)
 
@@ -135,3 +161,48 @@ def run_scene(lbde: Path, scene: Path, out: Path, settings: dict | None = None,
         lat = summary["lattice"]
         fields = Fields.from_csv(out / "fields_final.csv", int(lat["nx"]), int(lat["ny"]))
     return SolverRun(out=out, command=cmd, summary=summary, fields=fields)
+
+
+@dataclass
+class RawRun:
+    """A run whose exit status is itself the subject (refusals, divergence, timing): status,
+    stderr, command, summary.json (or None), output folder and wall time of the process."""
+    returncode: int
+    stderr: str
+    command: list
+    summary: dict | None
+    out: Path
+    wall: float = 0.0
+
+    @property
+    def rc(self) -> int:
+        return self.returncode
+
+    @property
+    def line(self) -> str:
+        """The first non-empty stderr line (a refusal's message)."""
+        lines = [ln for ln in self.stderr.splitlines() if ln.strip()]
+        return lines[0] if lines else ""
+
+    @property
+    def nlines(self) -> int:
+        return len([ln for ln in self.stderr.splitlines() if ln.strip()])
+
+
+def run_raw(lbde, scene, out, settings=None, threads: int | None = 1, timeout_s: float = 600.0,
+            unsets=()) -> RawRun:
+    """Run without raising on a non-zero exit (`--unset KEY` for each of unsets); a summary.json
+    left in out by an earlier run is removed first."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    old = out / "summary.json"
+    if old.exists():
+        old.unlink()
+    cmd = build_command(Path(lbde), Path(scene), out, settings, threads)
+    for u in unsets:
+        cmd += ["--unset", u]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+    wall = time.perf_counter() - t0
+    summary = json.loads(old.read_text()) if old.is_file() else None
+    return RawRun(proc.returncode, proc.stderr, cmd, summary, out, wall)

@@ -43,11 +43,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import cli, figures, report, runner  # noqa: E402
+from harness import Case, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "moving_disk"
 TITLE = "Moving disk against fixed disk in the disk's frame (Galilean consistency)"
 LAB = HERE / "moving_disk.toml"
 FRAME = HERE / "moving_disk_frame.toml"
@@ -70,11 +69,12 @@ REFERENCE = {
               "the momentum exchange); Peng, Teng, Hwang, Guo & Wang, Comput. Math. Appl. 72 (2016) 349 "
               "(refilling)",
 }
+CASE = Case("moving_disk", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def read_forces(run):
-    a = np.loadtxt(run.out / "hydro_forces.csv", delimiter=",", skiprows=1, ndmin=2)
-    return {"step": a[:, 0], "t": a[:, 1], "fx": a[:, 3], "fx_step": a[:, 6]}
+    a = runner.read_csv(run.out / "hydro_forces.csv")
+    return {"step": a["step"], "t": a["time"], "fx": a["fx"], "fx_step": a["fx_step"]}
 
 
 def fluctuation(f, window, period):
@@ -87,14 +87,14 @@ def fluctuation(f, window, period):
     return float(np.sqrt(np.mean(dev**2))), float(np.max(np.abs(dev)))
 
 
-def body(args):
+def body(case):
     sc = runner.read_scene(LAB)
     h, nu, lam = sc["domain"]["h"], sc["fluid"]["nu"], sc["collision"]["lambda"]
     U = sc["particles"][0]["velocity"][0]
     D = 2 * sc["particles"][0]["radius"]
     x0 = sc["particles"][0]["x"]
     thick = 1.0  # dem.thickness default: DEM force = force per unit depth [N/m] x 1 m
-    threads = args.threads or 1
+    threads = case.threads or 1
 
     def geometry(lam_):
         dt = (lam_ - 0.5) * h * h / (3.0 * nu)  # paper 2.2
@@ -108,7 +108,7 @@ def body(args):
 
     def run_pair(scheme, lam_, tag):
         g = geometry(lam_)
-        lab = runner.run_scene(args.lbde, LAB, args.work / tag / "lab",
+        lab = runner.run_scene(case.lbde, LAB, case.work / tag / "lab",
                                {"coupling.bounce_back": scheme, "collision.lambda": lam_, "run.steps": g["steps"],
                                 "output.mean_last": g["window"] + g["window"] % 2},
                                threads=threads, load_fields=False)
@@ -119,7 +119,7 @@ def body(args):
         x_mid = x0 + U * g["dt"] * (g["steps"] - g["window"] / 2)  # lab disk in the middle of the window
         fixed = []
         for off in OFFSETS[scheme] if tag.startswith("scheme") else [0.0]:
-            fr = runner.run_scene(args.lbde, FRAME, args.work / tag / f"frame_{off:g}",
+            fr = runner.run_scene(case.lbde, FRAME, case.work / tag / f"frame_{off:g}",
                                   {"coupling.bounce_back": scheme, "collision.lambda": lam_,
                                    "run.steps": g["steps"], "particles.0.x": x_mid + off * h,
                                    "boundary.left.pressure": p_behind, "fluid.pressure": p_behind},
@@ -150,7 +150,7 @@ def body(args):
         thr.append(th.at_most(f"{label}: |F_moving - F_fixed| / |F_fixed|", r["error"], GALILEO_LIMIT))
 
     sweep = []
-    if args.mode == "full":
+    if case.mode == "full":
         rows = []
         for m in MACH_SWEEP:
             dt_m = h / (m * U)                        # U dt / h = 1/m
@@ -162,8 +162,6 @@ def body(args):
             row["wall_time_s"] = r["wall"]
             rows.append(row)
         variants.append({"name": "Mach sweep (Bouzidi, Re = 5)", "rows": rows})
-
-    pngs, figs = {}, []
     fig, axes = figures.plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
     for ax, (s, label) in zip(axes, SCHEMES):
         r = results[s]
@@ -179,11 +177,11 @@ def body(args):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     axes[-1].set_xlabel("time t [s]")
-    pngs["fluctuation.png"] = figures.png_bytes(fig)
-    figs.append({"file": "fluctuation.png", "caption": "Force on the moving disk over its last four node "
+    case.add_figure("fluctuation.png", fig,
+                    "Force on the moving disk over its last four node "
                  "crossings: per LB step (before the average) and averaged over two steps, against the "
                  "mean force on the fixed disk in the disk's frame. Each crossing covers and uncovers a "
-                 "column of nodes."})
+                 "column of nodes.")
     fig, ax = figures._new("Force on the moving and on the fixed disk")
     for s, label in SCHEMES:
         r = results[s]
@@ -195,18 +193,18 @@ def body(args):
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("F_x [mN]")
     ax.legend(fontsize=7)
-    pngs["history.png"] = figures.png_bytes(fig)
-    figs.append({"file": "history.png", "caption": "Two-step averaged force on the moving disk (lab frame) "
+    case.add_figure("history.png", fig,
+                    "Two-step averaged force on the moving disk (lab frame) "
                  "and on the fixed disk (disk frame) over the whole run: the start rings (acoustic mode "
-                 "between the Zou-He sides), the means are taken over the last acoustic period."})
+                 "between the Zou-He sides), the means are taken over the last acoustic period.")
     work = [{"label": label, "wall": [results[s]["wall"]], "error": [results[s]["error"]]} for s, label in SCHEMES]
     if sweep:
         work.append({"label": "Bouzidi, Mach sweep C/U = " + ", ".join(str(m) for m, _ in sweep),
                      "wall": [r["wall"] for _, r in sweep], "error": [r["error"] for _, r in sweep]})
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
-        work, ylabel="|F_moving - F_fixed| / |F_fixed| [-]", title="Work-precision of the frame comparison"))
-    figs.append({"file": "work_precision.png", "caption": "Frame discrepancy against the wall time of the "
-                 "runs it needs (lab run + fixed-disk runs)."})
+    case.add_figure("work_precision.png", figures.work_precision_figure(
+        work, ylabel="|F_moving - F_fixed| / |F_fixed| [-]", title="Work-precision of the frame comparison"),
+                    "Frame discrepancy against the wall time of the "
+                 "runs it needs (lab run + fixed-disk runs).")
 
     g = results["bouzidi"]["g"]
     params = {"D": f"{D:g} m ({n_nodes} h)", "H": f"{sc['domain']['ly']:g} m (3 D)", "L": f"{sc['domain']['lx']:g} m",
@@ -228,9 +226,8 @@ def body(args):
     if sweep:
         notes.append("Mach sweep (Bouzidi): frame difference " + ", ".join(
             f"{r['error']:.2e} at C/U = {m}" for m, r in sweep) + ".")
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -51,28 +51,23 @@ tree's layout: build/<preset>/solver/lbde and build/<preset>/solver/bench/lbde_b
 from the environment variable LBDE_BENCH. The raw JSON is kept as lbde_bench.json in the report
 folder. Reproduce: build/release/solver/bench/lbde_bench --json out.json (see solver/bench/README.md).
 """
-import json
-import os
-import statistics
-import subprocess
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from harness import baseline as bl  # noqa: E402
-from harness import cli, figures, report  # noqa: E402
+from harness import Case  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-sys.path.insert(0, str(HERE))
-import user_runs  # noqa: E402
+from performance import user_runs  # noqa: E402
+from performance.bench import (best, best_rep, counter, cpu_share, find, find_all, loads,  # noqa: E402
+                               median, merged, mlups, piece, run_bench, spread)
 
 import matplotlib.pyplot as plt  # noqa: E402  (figures set the Agg backend)
 
-CASE = "benchmark"
 TITLE = "Performance: memory bandwidth, LB kernels, scenes and DEM throughput"
 RUN_ALONE = True  # verification/run_all.py runs this case with nothing beside it: it measures speed
-KIND = "performance"
 BYTES_PER_UPDATE_MIN = 144.0  # 9 reads + 9 writes of 8 B per node (D2Q9, double)
 
 # Targets of the issue: measured and reported, never asserted.
@@ -102,106 +97,6 @@ REFERENCE = {
               "CACM 52(4) 2009; Wellein, Zeiser, Hager & Donath, Comput. Fluids 35 (2006) (LB "
               "bytes per update); Schaefer & Turek (1996) 2D-1 geometry",
 }
-
-
-# ---- reading the benchmark's JSON -----------------------------------------------------------
-
-def bench_path(lbde: Path) -> Path:
-    """lbde_bench next to lbde (build/<preset>/solver/bench/lbde_bench), or $LBDE_BENCH."""
-    env = os.environ.get("LBDE_BENCH")
-    path = Path(env) if env else Path(lbde).parent / "bench" / "lbde_bench"
-    if not path.is_file() or not os.access(path, os.X_OK):
-        raise FileNotFoundError(f"lbde_bench not found or not executable: {path} "
-                                "(built with Google Benchmark, libbenchmark-dev; or set LBDE_BENCH)")
-    return path
-
-
-def find(data, group, **params):
-    found = find_all(data, group, **params)
-    return merged(found)  # the passes of one benchmark (first, last) as one
-
-
-def find_all(data, group, **params):
-    return [b for b in data["benchmarks"]
-            if b["group"] == group and all(b["params"].get(k) == v for k, v in params.items())]
-
-
-def merged(bs):
-    """One benchmark entry holding the repetitions of several (the two passes of the copy, the
-    periodic kernels, the scenes and the DEM)."""
-    if not bs:
-        return None
-    strip = [{k: v for k, v in b["params"].items() if k != "pass"} for b in bs]
-    if any(p != strip[0] for p in strip) or len({b["group"] for b in bs}) != 1:
-        raise ValueError(f"merged: entries differ in more than their pass: {[b['name'] for b in bs]}")
-    return {"name": bs[0]["name"], "group": bs[0]["group"],
-            "params": {k: v for k, v in bs[0]["params"].items() if k != "pass"},
-            "repetitions": [r for b in bs for r in b["repetitions"]]}
-
-
-def times(b):
-    return [r["seconds_per_iteration"] for r in b["repetitions"] if r["seconds_per_iteration"] > 0]
-
-
-def best_rep(b):
-    return min((r for r in b["repetitions"] if r["seconds_per_iteration"] > 0),
-               key=lambda r: r["seconds_per_iteration"])
-
-
-def best(b):
-    return min(times(b))
-
-
-def median(b):
-    return statistics.median(times(b))
-
-
-def counter(b, key, default=None):
-    return b["repetitions"][0]["counters"].get(key, default)
-
-
-def piece(b, key):
-    """Best (smallest) per-step time of one part of the split over the repetitions."""
-    return min(r["counters"][key] for r in b["repetitions"])
-
-
-def cpu_share(b):
-    r = best_rep(b)
-    return r["cpu_seconds_per_iteration"] / (b["params"].get("threads", 1) * r["seconds_per_iteration"])
-
-
-def loads(b):
-    ls = [r["counters"].get("load1", float("nan")) for r in b["repetitions"]]
-    return min(ls), max(ls)
-
-
-def spread(b):
-    """(median - best) / best: how much the repetitions disagree."""
-    return median(b) / best(b) - 1.0
-
-
-def mlups(b, t=None):
-    # MLUPS = nodes x steps / wall time / 1e6 (one iteration = one step; all nodes counted)
-    return counter(b, "cells") / (best(b) if t is None else t) / 1e6
-
-
-# ---- the report -----------------------------------------------------------------------------
-
-def run_bench(args):
-    exe = bench_path(args.lbde)
-    out = args.work / "lbde_bench.json"
-    log = args.work / "lbde_bench.log"
-    cmd = [str(exe), "--json", str(out)] + (["--smoke"] if args.mode == "gate" else [])
-    # the users' scenes, assembled as lbde run assembles them (the run keys stay the scene's)
-    for name, (scene, sets) in user_runs.scenes(str(args.lbde), args.work / "user_runs").items():
-        cmd += ["--scene", f"{name}={scene}"]
-        cmd += [f"--scene-set={name}={x}" for x in sets if not x.startswith("--unset=")]
-    with open(log, "w") as f:
-        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT,
-                              timeout=900 if args.mode == "gate" else 7200)
-    if not out.is_file():
-        raise RuntimeError(f"lbde_bench wrote no JSON (exit {proc.returncode}); log: {log}")
-    return exe, cmd, proc.returncode, json.loads(out.read_text()), out
 
 
 def user_tables(m):
@@ -258,15 +153,15 @@ def gib(x):
     return x / 2**30
 
 
-def body(args):
-    exe, cmd, rc, data, raw = run_bench(args)
+def body(case):
+    exe, cmd, rc, data, raw = run_bench(case)
     smoke = data["mode"] == "smoke"
-    folder = Path(args.reports) / KIND / CASE
+    folder = case.folder
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "lbde_bench.json").write_text(raw.read_text())
     m, bld = data["machine"], data["build"]
     threads = sorted({b["params"]["threads"] for b in data["benchmarks"] if "threads" in b["params"]})
-    variants, targets, pngs, figs = [], [], {}, []
+    variants, targets = [], []
 
     # Memory bandwidth.
     bw, bw_share, rows = {}, {}, []
@@ -453,7 +348,7 @@ def body(args):
             scale(f"DEM {n} disks", dem.get((n, 1)), dem.get((n, 2)), "disk-steps/s")
     variants.append({"name": "Strong scaling 1 -> 2 threads (N = threads of the second column)", "rows": scaling})
 
-    user_variants, user_targets = user_tables(user_runs.measure(str(args.lbde), args.work / "user_runs", args.mode))
+    user_variants, user_targets = user_tables(user_runs.measure(str(case.lbde), case.work / "user_runs", case.mode))
     variants += user_variants
     targets += user_targets
     if smoke:
@@ -487,12 +382,12 @@ def body(args):
     ax.set_title("BGK step against the lattice size (cache-resident to memory-bound)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-    pngs["mlups_vs_size.png"] = figures.png_bytes(fig)
-    figs.append({"file": "mlups_vs_size.png", "caption": "MLUPS of the BGK step (doubly periodic, double) "
+    case.add_figure("mlups_vs_size.png", fig,
+                    "MLUPS of the BGK step (doubly periodic, double) "
                  "against the size of the population arrays it touches (one in place, two otherwise): in "
                  "place (AA pattern), two lattices with ordinary and with streaming stores, 1 and 2 "
                  "threads; dotted: the roofline from the measured non-temporal copy bandwidth; vertical "
-                 "lines: the L2 and L3 sizes the system reports."})
+                 "lines: the L2 and L3 sizes the system reports.")
 
     fig, ax = plt.subplots(figsize=(7.2, 4.2))
     labels = [r["item"] for r in scaling]
@@ -509,9 +404,9 @@ def body(args):
     ax.set_xlabel("speed-up from 1 to 2 threads (best repetitions)")
     ax.set_title("Strong scaling", fontsize=10)
     ax.grid(True, axis="x", alpha=0.3)
-    pngs["strong_scaling.png"] = figures.png_bytes(fig)
-    figs.append({"file": "strong_scaling.png", "caption": "Speed-up from 1 to 2 threads of the copy, the "
-                 "periodic kernels, the scenes and the DEM (ratio of best repetitions)."})
+    case.add_figure("strong_scaling.png", fig,
+                    "Speed-up from 1 to 2 threads of the copy, the "
+                 "periodic kernels, the scenes and the DEM (ratio of best repetitions).")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     for t in threads:
@@ -526,9 +421,9 @@ def body(args):
     ax.set_title("DEM cost per disk-step against N", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    pngs["dem_cost.png"] = figures.png_bytes(fig)
-    figs.append({"file": "dem_cost.png", "caption": "Wall time per disk-step of dense bonded packings at rest "
-                 "(coordination about 4) against the number of disks; dotted: the targets."})
+    case.add_figure("dem_cost.png", fig,
+                    "Wall time per disk-step of dense bonded packings at rest "
+                 "(coordination about 4) against the number of disks; dotted: the targets.")
 
     if split:
         fig, ax = plt.subplots(figsize=(7.2, 4.2))
@@ -543,10 +438,10 @@ def body(args):
         ax.set_xlabel("share of the step [%]")
         ax.set_title("Step split (timed from outside through the public APIs)", fontsize=10)
         ax.legend(fontsize=7, ncol=3, loc="lower right")
-        pngs["step_split.png"] = figures.png_bytes(fig)
-        figs.append({"file": "step_split.png", "caption": "Share of each part of a step: mapping (disks -> "
+        case.add_figure("step_split.png", fig,
+                        "Share of each part of a step: mapping (disks -> "
                      "lattice), collide-stream, domain boundaries, disk links (bounce-back and momentum "
-                     "exchange), force hand-over, DEM sub-steps."})
+                     "exchange), force hand-over, DEM sub-steps.")
 
     # ---- thresholds: correctness only ----
     thr = [th.equal_to("lbde_bench ran to completion and wrote its JSON (1 = yes)", 1.0 if rc in (0, 1) else 0.0, 1.0),
@@ -606,8 +501,7 @@ def body(args):
     if smoke:
         notes.insert(0, "Gate (smoke) mode: small sizes and one repetition; it checks that the benchmark "
                      "runs and writes its JSON. The numbers are not measured under the targets' conditions.")
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode, kind=KIND)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 # ---- throughput trend against the committed baseline (baseline.json): never gating ----------
@@ -633,19 +527,9 @@ def trend_figures(result, policy):
 
 BASELINE = bl.Policy(path=HERE / "baseline.json", rel=0.10, gating=False, extract=trend_figures,
                      why="Trend of the same-run ratios only (never judged); 10 % tolerance.")
-
-
-def safe_body(args):
-    """body(), but a crash still gives a failing report of kind performance (not verification)."""
-    try:
-        return body(args)
-    except Exception as exc:  # noqa: BLE001 - any failure is a failing case, with a report
-        import traceback
-        traceback.print_exc()
-        fail = th.equal_to("lbde_bench ran to completion and wrote its JSON (1 = yes)", 0.0, 1.0)
-        result = report.make_result(CASE, TITLE, REFERENCE, {}, [], [fail], [], args.mode, kind=KIND)
-        return result, {}, [f"The case did not complete: {type(exc).__name__}: {exc}"]
+CASE = Case("performance", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE, kind="performance",
+            completion="lbde_bench ran to completion and wrote its JSON (1 = yes)")
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, safe_body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -34,11 +34,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "poiseuille"
 TITLE = "Plane Poiseuille flow, body-force driven, halfway bounce-back"
 SCENE = HERE / "poiseuille.toml"
 RESOLUTIONS = {"gate": [8, 16, 32], "full": [8, 16, 32, 64]}
@@ -67,6 +66,7 @@ REFERENCE = {
               "Ginzburg & d'Humieres, PRE 68, 066614 (2003); Ginzburg, Verhaeghe & d'Humieres, "
               "Commun. Comput. Phys. 3, 427 (2008)",
 }
+CASE = Case("poiseuille", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def analytic_ux(y, g, nu, height):
@@ -83,18 +83,18 @@ def measure(run, g, nu, height) -> dict:
             "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged"))}
 
 
-def body(args):
+def body(case):
     scene = runner.read_scene(SCENE)
     height, nu = scene["domain"]["ly"], scene["fluid"]["nu"]
     g = scene["force"]["acceleration"][0]
     u_max = g * height**2 / (8.0 * nu)  # centre-line velocity of the parabola
-    ns = RESOLUTIONS[args.mode]
+    ns = RESOLUTIONS[case.mode]
     results, fields_at = {}, {}
     for key, label, sets, kind in VARIANTS:
         runs, meas = [], []
         for n in ns:
-            run = runner.run_scene(args.lbde, SCENE, args.work / key / f"N{n}",
-                                   {**sets, "domain.ny": n}, threads=args.threads)
+            run = runner.run_scene(case.lbde, SCENE, case.work / key / f"N{n}",
+                                   {**sets, "domain.ny": n}, threads=case.threads)
             runs.append(run)
             meas.append(measure(run, g, nu, height))
             fields_at[(key, n)] = run.fields
@@ -120,36 +120,34 @@ def body(args):
         work_series.append({"label": label, "error": errors,
                             "wall": [r.summary["wall_time_s"] for r in runs]})
     thr.append(th.equal_to("steady runs that did not reach steady_tol", not_converged, 0))
-
-    pngs, figs = {}, []
     n0 = ns[0]
     y_fine = np.linspace(0.0, height, 201)
     num = [{"label": f"{label}, N = {n0}", "x": fields_at[(key, n0)].y[:, 0] * 1e3,
             "y": fields_at[(key, n0)].ux[:, 0] * 1e3} for key, (label, *_) in results.items()]
-    pngs["profile.png"] = figures.png_bytes(figures.profile_figure(
+    case.add_figure("profile.png", figures.profile_figure(
         num, [{"label": "analytic g/(2 nu) y (H - y)", "x": y_fine * 1e3,
                "y": analytic_ux(y_fine, g, nu, height) * 1e3}],
-        "y [mm]", "u_x [mm/s]", f"Poiseuille profile at N = {n0}"))
-    figs.append({"file": "profile.png", "caption": f"Numerical u_x (first column, markers) at "
-                 f"N = {n0} for the three variants against the analytic parabola (line)."})
+        "y [mm]", "u_x [mm/s]", f"Poiseuille profile at N = {n0}"),
+                    f"Numerical u_x (first column, markers) at "
+                 f"N = {n0} for the three variants against the analytic parabola (line).")
     n1 = ns[1]
     res = []
     for key, (label, *_) in results.items():
         f = fields_at[(key, n1)]
         res.append({"label": label, "x": f.y[:, 0] / height,
                     "y": (f.ux[:, 0] - analytic_ux(f.y[:, 0], g, nu, height)) / u_max})
-    pngs["residual.png"] = figures.png_bytes(figures.residual_figure(
-        res, "y / H [-]", "|u_x - u_analytic| / u_max [-]", f"Profile residual at N = {n1}"))
-    figs.append({"file": "residual.png", "caption": f"Residual across the channel at N = {n1}: "
+    case.add_figure("residual.png", figures.residual_figure(
+        res, "y / H [-]", "|u_x - u_analytic| / u_max [-]", f"Profile residual at N = {n1}"),
+                    f"Residual across the channel at N = {n1}: "
                  "BGK lambda = 1.1 carries a uniform O(h^2) slip; both Lambda = 3/16 variants "
-                 "are at round-off level, i.e. the wall is exactly at the half-way link."})
-    pngs["convergence.png"] = figures.png_bytes(figures.convergence_figure(conv_series))
-    figs.append({"file": "convergence.png", "caption": "Relative L2 error of u_x against N = H/h "
+                 "are at round-off level, i.e. the wall is exactly at the half-way link.")
+    case.add_figure("convergence.png", figures.convergence_figure(conv_series),
+                    "Relative L2 error of u_x against N = H/h "
                  "(log-log) with the least-squares slope for BGK lambda = 1.1; the Lambda = 3/16 "
-                 "variants stay at round-off."})
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(work_series))
-    figs.append({"file": "work_precision.png", "caption": "Work-precision: relative L2 error "
-                 "against solver wall time to steady state, one line per variant."})
+                 "variants stay at round-off.")
+    case.add_figure("work_precision.png", figures.work_precision_figure(work_series),
+                    "Work-precision: relative L2 error "
+                 "against solver wall time to steady state, one line per variant.")
 
     params = {"H (channel height)": f"{height:g} m", "L (periodic length)":
               f"{scene['domain']['lx']:g} m", "nu": f"{nu:g} m^2/s",
@@ -174,9 +172,8 @@ def body(args):
         "transient left at the stop is about steady_tol (1e-12), far below the 1e-10 limit; a "
         "tighter steady_tol is not reachable (round-off floor about 4e-13 at N = 64).",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

@@ -44,11 +44,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import analysis, cli, figures, report, runner  # noqa: E402
+from harness import Case, analysis, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-CASE = "zouhe_channel"
 TITLE = "Channel with Zou-He pressure and velocity boundaries"
 SCENE_P = HERE / "zouhe_pressure.toml"
 SCENE_V = HERE / "zouhe_velocity.toml"
@@ -74,6 +73,7 @@ REFERENCE = {
     "source": "White, Viscous Fluid Flow, 3rd ed. (2006), ch. 3 (plane Poiseuille flow); "
               "Zou & He, Phys. Fluids 9, 1591 (1997) (pressure and velocity boundaries)",
 }
+CASE = Case("zouhe_channel", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def poiseuille_dp(y, dp, leff, rho0, nu, height):
@@ -132,23 +132,23 @@ def initial_pressure(dp, nx, h):
     return dp * (1.0 + 0.5 * h / leff), [-dp / leff, 0.0]
 
 
-def body(args):
+def body(case):
     sp, sv = runner.read_scene(SCENE_P), runner.read_scene(SCENE_V)
     height, lx, nu, rho0 = sp["domain"]["ly"], sp["domain"]["lx"], sp["fluid"]["nu"], sp["fluid"]["rho0"]
     dp = sp["boundary"]["left"]["pressure"] - sp["boundary"]["right"]["pressure"]
     u_peak = sv["boundary"]["left"]["velocity"][0]
-    ns = RESOLUTIONS[args.mode]
+    ns = RESOLUTIONS[case.mode]
     runs_p, runs_v, m_p, m_v = [], [], [], []
     for n in ns:
         h = height / n
         p0, grad = initial_pressure(dp, int(round(lx / h)), h)
-        r = runner.run_scene(args.lbde, SCENE_P, args.work / "pressure" / f"N{n}",
+        r = runner.run_scene(case.lbde, SCENE_P, case.work / "pressure" / f"N{n}",
                              {"domain.ny": n, "fluid.pressure": p0, "fluid.pressure_gradient": grad},
-                             threads=args.threads)
+                             threads=case.threads)
         runs_p.append(r)
         m_p.append(measure_pressure(r, dp, rho0, nu, height))
-        r = runner.run_scene(args.lbde, SCENE_V, args.work / "velocity" / f"N{n}", {"domain.ny": n},
-                             threads=args.threads)
+        r = runner.run_scene(case.lbde, SCENE_V, case.work / "velocity" / f"N{n}", {"domain.ny": n},
+                             threads=case.threads)
         runs_v.append(r)
         m_v.append(measure_velocity(r, u_peak, height))
 
@@ -179,14 +179,12 @@ def body(args):
         th.equal_to("steady runs that did not reach steady_tol",
                     sum(not m["converged"] for m in m_p + m_v), 0),
     ]
-
-    pngs, figs = {}, []
     k = 1 if len(ns) > 1 else 0
     rp, rv = runs_p[k], runs_v[k]
     y_fine = np.linspace(0.0, height, 201)
     leff = (rp.lattice["nx"] - 1) * rp.lattice["h"]
     nx_v = rv.lattice["nx"]
-    pngs["profile.png"] = figures.png_bytes(figures.profile_figure(
+    case.add_figure("profile.png", figures.profile_figure(
         [{"label": f"(a) x = lx/2, N = {ns[k]}", "x": rp.fields.y[:, 0] * 1e3,
           "y": mid_column(rp.fields.ux) * 1e6},
          {"label": f"(b) inlet column, N = {ns[k]}", "x": rv.fields.y[:, 0] * 1e3, "y": rv.fields.ux[:, 0] * 1e6},
@@ -196,39 +194,39 @@ def body(args):
         [{"label": "(a) (dP/Leff)/(2 rho0 nu) y (H - y)", "x": y_fine * 1e3,
           "y": poiseuille_dp(y_fine, dp, leff, rho0, nu, height) * 1e6},
          {"label": "(b) 4 U y (H - y)/H^2", "x": y_fine * 1e3, "y": parabola(y_fine, u_peak, height) * 1e6}],
-        "y [mm]", "u_x [um/s]", "Channel profiles"))
-    figs.append({"file": "profile.png", "caption": f"u_x across the channel at N = {ns[k]} (markers) "
+        "y [mm]", "u_x [um/s]", "Channel profiles"),
+                    f"u_x across the channel at N = {ns[k]} (markers) "
                  "against the analytic parabolas (lines): pressure-driven at x = lx/2, and the "
-                 "velocity-inlet variant at the inlet column, at lx/2 and next to the outlet."})
+                 "velocity-inlet variant at the inlet column, at lx/2 and next to the outlet.")
     pdev = []
     for n, r in zip(ns, runs_p):
         x, p_c = r.fields.x[0], centre_line(r.fields.p)
         a, b = analysis.linear_fit(x, p_c)
         pdev.append({"label": f"(a) N = {n}", "x": x / lx, "y": (p_c - (a * x + b)) / dp})
-    pngs["pressure.png"] = figures.png_bytes(figures.residual_figure(
+    case.add_figure("pressure.png", figures.residual_figure(
         pdev, "x / lx [-]", "|p_centre - linear fit| / dP [-]",
-        "Centre-line pressure: deviation from linear, pressure-driven channel"))
-    figs.append({"file": "pressure.png", "caption": "Deviation of the centre-line gauge pressure from "
+        "Centre-line pressure: deviation from linear, pressure-driven channel"),
+                    "Deviation of the centre-line gauge pressure from "
                  "its least-squares line, relative to dP, at every resolution (limit "
-                 f"{PRESSURE_LINEARITY_LIMIT:g}); the largest values sit next to the Zou-He columns."})
+                 f"{PRESSURE_LINEARITY_LIMIT:g}); the largest values sit next to the Zou-He columns.")
     fl = []
     for lab, r in (("(a)", rp), ("(b)", rv)):
         _, flux = flux_deviation(r.fields)
         fl.append({"label": f"{lab} N = {ns[k]}", "x": r.fields.x[0] / lx, "y": flux / flux.mean() - 1.0})
-    pngs["flux.png"] = figures.png_bytes(figures.residual_figure(
-        fl, "x / lx [-]", "|F_i / mean(F) - 1| [-]", "Column mass flux F_i = sum_j rho u_x"))
-    figs.append({"file": "flux.png", "caption": f"Deviation of the column mass flux from its mean, "
-                 f"every column including the Zou-He ones, N = {ns[k]} (limit {FLUX_LIMIT:g})."})
-    pngs["convergence.png"] = figures.png_bytes(figures.convergence_figure(
+    case.add_figure("flux.png", figures.residual_figure(
+        fl, "x / lx [-]", "|F_i / mean(F) - 1| [-]", "Column mass flux F_i = sum_j rho u_x"),
+                    f"Deviation of the column mass flux from its mean, "
+                 f"every column including the Zou-He ones, N = {ns[k]} (limit {FLUX_LIMIT:g}).")
+    case.add_figure("convergence.png", figures.convergence_figure(
         [{"label": "(a) pressure-driven, x = lx/2", "N": ns, "error": err_p, "order": order_p},
-         {"label": "(b) velocity inlet, x = lx/2", "N": ns, "error": err_v, "order": order_v}]))
-    figs.append({"file": "convergence.png", "caption": "Relative L2 error of u_x at x = lx/2 against "
-                 "N = H/h (log-log, diffusive scaling) with least-squares slopes."})
-    pngs["work_precision.png"] = figures.png_bytes(figures.work_precision_figure(
+         {"label": "(b) velocity inlet, x = lx/2", "N": ns, "error": err_v, "order": order_v}]),
+                    "Relative L2 error of u_x at x = lx/2 against "
+                 "N = H/h (log-log, diffusive scaling) with least-squares slopes.")
+    case.add_figure("work_precision.png", figures.work_precision_figure(
         [{"label": lab_p, "error": err_p, "wall": [r.summary["wall_time_s"] for r in runs_p]},
-         {"label": lab_v, "error": err_v, "wall": [r.summary["wall_time_s"] for r in runs_v]}]))
-    figs.append({"file": "work_precision.png", "caption": "Work-precision: error at x = lx/2 against "
-                 "solver wall time to steady state."})
+         {"label": lab_v, "error": err_v, "wall": [r.summary["wall_time_s"] for r in runs_v]}]),
+                    "Work-precision: error at x = lx/2 against "
+                 "solver wall time to steady state.")
 
     params = {"H (height)": f"{height:g} m", "lx (length)": f"{lx:g} m", "nu": f"{nu:g} m^2/s",
               "rho0": f"{rho0:g} kg/m^3", "collision": f"BGK, lambda = {sp['collision']['lambda']:g}",
@@ -251,9 +249,8 @@ def body(args):
         "pressure slope vary with the density by O(dP/(rho0 c_s^2)); that ratio (column "
         "`drho_over_rho0`) falls as 1/N^2 under diffusive scaling, so it does not spoil the order.",
     ]
-    result = report.make_result(CASE, TITLE, REFERENCE, params, variants, thr, figs, args.mode)
-    return result, pngs, notes
+    case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 
 if __name__ == "__main__":
-    sys.exit(cli.execute(CASE, TITLE, REFERENCE, body, doc=__doc__, baseline=BASELINE))
+    sys.exit(CASE.main(body))

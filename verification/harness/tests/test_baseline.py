@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 
 from harness import baseline as bl
-from harness import cli, index, report
+from harness import Case, index, report
 from harness import thresholds as th
 
 FAKE = Path(__file__).with_name("fake_lbde.py")
@@ -174,14 +174,14 @@ def test_update_reports_what_changed(tmp_path):
     assert data["modes"]["full"]["figures"]["a"]["value"] == 7.0
 
 
-# ---- the gate through cli.execute: what a case's exit status does --------------------------
+# ---- the gate through Case.main: what a case's exit status does ----------------------------
 
 def run_case(tmp_path, capsys, result_kw, extra=()):
-    def body(args):
-        return fake_result(**result_kw), {}, []
+    def body(case):
+        r = fake_result(**result_kw)
+        case.parameters, case.variants, case.thresholds = r["parameters"], r["variants"], r["thresholds"]
     pol = bl.Policy(path=tmp_path / "case" / "baseline.json", rel=1e-3)
-    rc = cli.execute("fake", "A fake case", REF, body, baseline=pol,
-                     argv=["--lbde", str(FAKE), "--reports", str(tmp_path / "reports"),
+    rc = Case("fake", "A fake case", REF, baseline=pol).main(body, argv=["--lbde", str(FAKE), "--reports", str(tmp_path / "reports"),
                            "--mode", "gate", *extra])
     out = capsys.readouterr().out
     data = json.loads((tmp_path / "reports" / "verification" / "fake" / "result.json").read_text())

@@ -1,4 +1,4 @@
-"""Helpers shared by the DEM verification cases (dem_impact, dem_damped_impact,
+"""DEM helpers of the harness, shared by the DEM verification cases (dem_impact, dem_damped_impact,
 dem_oblique_impact, dem_bond, dem_gas, dem_stability).
 
 They only run `lbde run SCENE --out DIR --set ...` and read what it wrote:
@@ -11,17 +11,14 @@ Nothing here knows the physics of a case; each case.py states its own reference 
 """
 from __future__ import annotations
 
-import json
 import math
-import subprocess
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from harness import runner  # noqa: E402
+from . import runner
+
 
 
 def run(lbde, scene, out, settings=None, threads: int | None = 1,
@@ -45,52 +42,18 @@ def run(lbde, scene, out, settings=None, threads: int | None = 1,
     return r
 
 
-@dataclass
-class RawRun:
-    """A run whose exit status is itself the subject (dem_stability)."""
-    returncode: int
-    stderr: str
-    command: list
-    summary: dict | None
-    out: Path
-
-
-def run_raw(lbde, scene, out, settings=None, threads: int | None = 1, timeout_s=600.0) -> RawRun:
-    """Run without raising on a non-zero exit: return the status, stderr and summary.json (or None)."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    cmd = runner.build_command(Path(lbde), Path(scene), out, settings, threads)
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
-    summary = None
-    path = out / "summary.json"
-    if path.is_file():
-        summary = json.loads(path.read_text())
-    return RawRun(proc.returncode, proc.stderr, cmd, summary, out)
-
-
-def read_csv(path) -> dict:
-    """A CSV with a header line as {column: float array}."""
-    path = Path(path)
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    if data.size == 0:
-        data = np.zeros((0, len(header)))
-    return {name: data[:, k] for k, name in enumerate(header)}
-
-
 def timeseries(run) -> dict:
-    return read_csv(Path(run.out) / "timeseries.csv")
+    return runner.read_csv(Path(run.out) / "timeseries.csv")
 
 
 def particles_final(run) -> dict:
-    return read_csv(Path(run.out) / "particles_final.csv")
+    return runner.read_csv(Path(run.out) / "particles_final.csv")
 
 
 def particle_series(run) -> dict:
     """particles_series.csv as {column: array of shape (rows, particles)}; 'step' and 'time' as
     1-D arrays. Rows of one output step list every disk in increasing id."""
-    c = read_csv(Path(run.out) / "particles_series.csv")
+    c = runner.read_csv(Path(run.out) / "particles_series.csv")
     n = int(c["id"].max()) + 1
     rows = len(c["id"]) // n
     if rows * n != len(c["id"]) or np.any(c["id"].reshape(rows, n) != np.arange(n)):

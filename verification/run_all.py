@@ -1,18 +1,18 @@
 #!/usr/bin/python3
-"""Run every verification case (verification/*/case.py) in one mode, then write the report index.
+"""Run every verification case (verification/cases.txt) in one mode, then write the report index.
 
     /usr/bin/python3 verification/run_all.py --lbde PATH --reports DIR [--mode full|gate] [--work DIR]
                                              [--jobs N] [--update-baselines]
 
-Cases are discovered, not listed: any folder of verification/ (one level, or two for groups such
-as verification/dem/<case>/) holding a case.py is a case. Exit status is non-zero if any fails.
+The cases are those of verification/cases.txt, the list ctest reads too (one ctest per line).
+Exit status is non-zero if any fails.
 With --jobs N (default: one per core) N cases run at a time, each solver single-threaded
-(LBDE_THREADS=1) unless LBDE_THREADS is set; a case whose case.py holds the line
-`RUN_ALONE = True` (the benchmark: it measures speed) runs afterwards with nothing beside it.
+(LBDE_THREADS=1) unless LBDE_THREADS is set; a case flagged `alone` in cases.txt (the benchmark:
+it measures speed) runs afterwards with nothing beside it.
 The longest cases start first, so that no core idles at the end while one long case runs on:
 the durations of the last run in this mode (DURATIONS in the reports folder), and for cases not
-timed yet the line `RUNS_LONG = True` in their case.py. Such a case also gets LBDE_CASE_JOBS =
---jobs: it runs that many of its independent solver runs at a time.
+timed yet the flag `long` in cases.txt. Such a case also gets LBDE_CASE_JOBS = --jobs: it runs
+that many of its independent solver runs at a time.
 Every case compares its figures with its committed baseline for the mode (harness/baseline.py);
 --update-baselines makes each passing case write its figures as that baseline instead, printing
 what changed (review the diff of verification/*/baseline.json, then commit it).
@@ -31,9 +31,22 @@ sys.path.insert(0, str(HERE))
 from harness import index  # noqa: E402
 
 
+CASES = HERE / "cases.txt"  # case  label  timeout  [flags]
+
+
+def case_flags() -> dict:
+    """{case: set of flags} of cases.txt, in its order."""
+    out = {}
+    for line in CASES.read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            name, _label, _timeout, *flags = line.split()
+            out[name] = set(flags)
+    return out
+
+
 def discover() -> list:
-    found = sorted(set(HERE.glob("*/case.py")) | set(HERE.glob("*/*/case.py")))
-    return [p for p in found if "harness" not in p.parts]
+    """The case.py of every case of cases.txt."""
+    return [HERE / name / "case.py" for name in case_flags()]
 
 
 DURATIONS = "run_all_durations.json"  # {mode: {case: seconds}} of the last run, in the reports folder
@@ -47,12 +60,12 @@ def expected_seconds(case: Path, mode: str, known: dict) -> float:
 
 
 def runs_long(case: Path) -> bool:
-    return "\nRUNS_LONG = True" in case.read_text()
+    return "long" in case_flags().get(case.parent.name, ())
 
 
 def runs_alone(case: Path) -> bool:
-    """A case that must not share the machine (it measures speed) says so in its case.py."""
-    return "\nRUN_ALONE = True" in case.read_text()
+    """A case that must not share the machine (it measures speed) is flagged `alone`."""
+    return "alone" in case_flags().get(case.parent.name, ())
 
 
 def main(argv=None) -> int:

@@ -59,7 +59,6 @@ from harness import Case, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-RUNS_LONG = True  # the longest case of ci/report: verification/run_all.py starts it first
 TITLE = "Rotating disk in a periodic box: torque convergence and symmetric zero force"
 SCENE = HERE / "disk_torque.toml"
 RESOLUTIONS = {"gate": [5, 10, 20], "full": [5, 10, 20, 40]}  # R / h, Bouzidi (doubling)

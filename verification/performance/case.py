@@ -67,7 +67,6 @@ from performance.bench import (best, best_rep, counter, cpu_share, find, find_al
 import matplotlib.pyplot as plt  # noqa: E402  (figures set the Agg backend)
 
 TITLE = "Performance: memory bandwidth, LB kernels, scenes and DEM throughput"
-RUN_ALONE = True  # verification/run_all.py runs this case with nothing beside it: it measures speed
 BYTES_PER_UPDATE_MIN = 144.0  # 9 reads + 9 writes of 8 B per node (D2Q9, double)
 
 # Targets of the issue: measured and reported, never asserted.

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Cohesive bond of the paper's contact law: tensile and shear failure, no re-bonding.
 
-Physics (het-lbm-dem-paper section 2.1, Fig. 1)
+Physics (F. Lominé, L. Sibille, D. Marot, 'A coupled discrete element - lattice Boltzmann method to
+    investigate internal erosion in soil', PARTICLES 2011, Barcelona: section 2.1, Fig. 1)
     A bonded contact carries Fn = kn delta (compression positive, tension allowed) and an
     elastic-plastic shear force dFs = -ks dus. It fails in tension when Fn < Cn (Cn < 0) and in
     shear when |Fs| > Fn tan(Phi) + Cs; after a failure the contact is purely frictional
@@ -79,7 +80,8 @@ REFERENCE = {
                    "(Cn = Cs = 0); bonds are made only at the start (dem.bond_at_start). Failure forces are "
                    "measured from the outputs at the last bonded step and the failure step under slow, "
                    "imposed loading.",
-    "source": "het-lbm-dem-paper section 2.1 and Fig. 1 (cohesive-frictional contact law), parameters "
+    "source": "Lominé, Sibille & Marot, PARTICLES 2011 (A coupled discrete element - lattice Boltzmann method to "
+              "investigate internal erosion in soil) section 2.1 and Fig. 1 (cohesive-frictional contact law), parameters "
               "section 2.4; Cundall & Strack, Geotechnique 29, 47-65 (1979) for the incremental shear spring",
 }
 CASE = Case("dem_bond", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)

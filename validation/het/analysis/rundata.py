@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import json
 import re
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from harness import runner  # verification/harness: on sys.path in every HET entry point
 
 META_REQUIRED = ("cohesion_over_d", "dP", "L", "x_in", "x_out", "H", "d_h", "M0", "rho_s", "thickness")
 REMOVED_MOTION = 3  # dem::Motion::inactive: removed (eroded)
@@ -31,22 +32,9 @@ class RunDataError(RuntimeError):
 
 
 def read_csv(path: Path) -> dict:
-    """A numeric CSV with a header line as {column: array} (empty arrays if there are no rows)."""
-    path = Path(path)
-    if not path.is_file():
-        raise RunDataError(f"{path}: missing")
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    if not header or header == [""]:
-        raise RunDataError(f"{path}: no header line")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # "input contained no data": a header-only file
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    if data.size == 0:
-        data = np.zeros((0, len(header)))
-    if data.shape[1] != len(header):
-        raise RunDataError(f"{path}: {data.shape[1]} columns, header has {len(header)}")
-    return {name: data[:, k] for k, name in enumerate(header)}
+    """A numeric CSV with a header line as {column: array} (empty arrays if there are no rows),
+    through the harness's reader of lbde's CSV outputs; a defect raises RunDataError."""
+    return runner.read_csv(path, error=RunDataError)
 
 
 def _need(cols: dict, names, path) -> None:

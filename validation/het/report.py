@@ -55,8 +55,8 @@ REFERENCE = {
                    "stress tau = R dP / L (eq. 10), with the least-squares fit of the linear erosion "
                    "law rate = k_d (tau - tau_c) (eq. 9, Fig. 7), and snapshots of the flow (Fig. 4).",
     "source": "A coupled discrete element - lattice Boltzmann method to investigate internal erosion "
-              "in soil, F. Lominé, L. Sibille, D. Marot, Proc. II International Conference on Particle-based "
-              "Methods (PARTICLES 2011), Barcelona, 2011, sections 2.4 and 3, eqs. 9-10, "
+              "in soil, F. Lominé, L. Sibille, D. Marot, Proc. 2nd International Symposium on "
+              "Computational Geomechanics (ComGeo II), Cavtat-Dubrovnik, 2011, sections 2.4 and 3, eqs. 9-10, "
               "Figs. 4-7; erosion law and HET: Wan & Fell, J. Geotech. "
               "Geoenviron. Eng. 130(4), 373-380 (2004); analytic HET solution: Bonelli & Brivois, "
               "Int. J. Numer. Anal. Meth. Geomech. 32, 1573-1595 (2008)",

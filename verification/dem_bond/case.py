@@ -2,7 +2,7 @@
 """Cohesive bond of the paper's contact law: tensile and shear failure, no re-bonding.
 
 Physics (F. Lominé, L. Sibille, D. Marot, 'A coupled discrete element - lattice Boltzmann method to
-    investigate internal erosion in soil', PARTICLES 2011, Barcelona: section 2.1, Fig. 1)
+    investigate internal erosion in soil', ComGeo II, Cavtat-Dubrovnik, 2011: section 2.1, Fig. 1)
     A bonded contact carries Fn = kn delta (compression positive, tension allowed) and an
     elastic-plastic shear force dFs = -ks dus. It fails in tension when Fn < Cn (Cn < 0) and in
     shear when |Fs| > Fn tan(Phi) + Cs; after a failure the contact is purely frictional
@@ -80,7 +80,7 @@ REFERENCE = {
                    "(Cn = Cs = 0); bonds are made only at the start (dem.bond_at_start). Failure forces are "
                    "measured from the outputs at the last bonded step and the failure step under slow, "
                    "imposed loading.",
-    "source": "Lominé, Sibille & Marot, PARTICLES 2011 (A coupled discrete element - lattice Boltzmann method to "
+    "source": "Lominé, Sibille & Marot, ComGeo II 2011 (A coupled discrete element - lattice Boltzmann method to "
               "investigate internal erosion in soil) section 2.1 and Fig. 1 (cohesive-frictional contact law), parameters "
               "section 2.4; Cundall & Strack, Geotechnique 29, 47-65 (1979) for the incremental shear spring",
 }

@@ -78,7 +78,7 @@ REFERENCE = {
                    "linear interpolation of the overlap sampled every step.",
     "source": "Analytic linear-spring impact: Chung & Ooi, Granular Matter 13, 643-656 (2011), "
               "test 1; Schaefer, Dippel & Wolf, J. Phys. I France 6, 5-20 (1996); contact law: "
-              "Lominé, Sibille & Marot, PARTICLES 2011 (A coupled discrete element - lattice Boltzmann method "
+              "Lominé, Sibille & Marot, ComGeo II 2011 (A coupled discrete element - lattice Boltzmann method "
               "to investigate internal erosion in soil), section 2.1",
 }
 CASE = Case("dem_impact", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)

@@ -82,7 +82,7 @@ REFERENCE = {
                    "k = I/(m r^2)) v_t' = v_t - mu (1+e) v_n and omega' = -mu (1+e) v_n/(k r).",
     "source": "Maw, Barber & Fawcett, Wear 38, 101-114 (1976); Wu, Thornton & Li, Proc. R. Soc. A 465, "
               "937-960 (2009); Chung & Ooi, Granular Matter 13, 643-656 (2011), test 4; contact law: "
-              "Lominé, Sibille & Marot, PARTICLES 2011 (A coupled discrete element - lattice Boltzmann method "
+              "Lominé, Sibille & Marot, ComGeo II 2011 (A coupled discrete element - lattice Boltzmann method "
               "to investigate internal erosion in soil), section 2.1",
 }
 CASE = Case("dem_oblique_impact", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)

@@ -1,8 +1,8 @@
 """Erosion measurements and fits for the Hole Erosion Test (HET) validation.
 
 Paper: F. Lominé, L. Sibille, D. Marot, 'A coupled discrete element - lattice Boltzmann method to
-investigate internal erosion in soil', Proc. II International Conference on Particle-based Methods
-(PARTICLES 2011), Barcelona, 2011; sections 2.4 and 3 (eqs. 9 and 10, Figs. 4-7).
+investigate internal erosion in soil', Proc. 2nd International Symposium on Computational
+Geomechanics (ComGeo II), Cavtat-Dubrovnik, 2011; sections 2.4 and 3 (eqs. 9 and 10, Figs. 4-7).
 
 Modules:
     gsl_fit    least-squares straight lines through GSL (gsl_fit_linear, gsl_fit_wlinear) via ctypes

@@ -360,6 +360,15 @@ def collapse_rows(recs) -> list:
     return rows
 
 
+def _emptied_note(runs: dict) -> str:
+    """How many runs ended when their last free grain left (run.stop_when_empty), and when."""
+    at = sorted(r["emptied_at"] for r in runs.values() if r.get("emptied_at") is not None)
+    if not at:
+        return ""
+    return (f" {len(at)} of {len(runs)} runs ended when their last free grain left the sample (run.stop_when_empty, "
+            f"at t = {at[0]:.3g} to {at[-1]:.3g} s); their record reads Me = M0 from then to T.")
+
+
 def machine() -> str:
     cpu = ""
     try:
@@ -464,7 +473,7 @@ def build(work: Path, cfg: dict):
                   + (f", campaign elapsed {elapsed / 60:.1f} min" if elapsed else "")
                   + (f" on {cores} core(s)" if cores else "")
                   + (f"; {np.mean(ms):.2f} ms per LB step on average (one thread per run)" if ms else "")
-                  + f". Machine: {machine()}.")]
+                  + f". Machine: {machine()}." + _emptied_note(runs))]
 
     ch = {}
     for r in main_recs:

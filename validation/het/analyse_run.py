@@ -135,8 +135,8 @@ def analyse(run_dir: Path) -> dict:
         ok = np.isfinite(re_s)
         out["max_reynolds"] = float(np.max(re_s[ok])) if ok.any() else None
         try:
-            import report  # the single-run report's bond-failure analysis
-            bm = report.bond_mechanism(a)
+            from analysis.bonds import bond_mechanism  # the single-run report's bond-failure analysis
+            bm = bond_mechanism(a)
         except Exception:  # noqa: BLE001 - no bond_breaks.csv or an empty one
             bm = None
         out["near_hole_share"] = _num(bm["near_hole_share"]) if bm else None

@@ -29,21 +29,21 @@ sys.path.insert(0, str(HERE / "workflow"))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
 import campaign as campaign_mod  # noqa: E402
 import het_baseline  # noqa: E402
-import report as single  # noqa: E402  (the harness-style rendering of the HET report)
 from analysis import ensemble, findings, rundata, stats  # noqa: E402
 from analysis.pipeline import analyse_run  # noqa: E402
 from harness import figures as hfig  # noqa: E402
 from harness import report as hreport  # noqa: E402
+from het_report import figures as single_fig  # noqa: E402  (the single-run report's figures)
+from het_report.common import COLOURS, ONSET_FRACTION  # noqa: E402
+from het_report.prose import REFERENCE  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 
 CASE = "het"
 TITLE = "Hole Erosion Test: piping erosion of a cohesive 2D disk packing, judged on an ensemble of samples"
-ONSET_FRACTION = 0.01   # regime map: a run "erodes" when its final Me/M0 reaches 1 % (as report.py)
 COLLAPSE_BINS = 8       # regime map: quantile bins of a candidate loading for the collapse score
 MACH_MAX = 0.3          # lattice Mach beyond which the LB's compressibility error, O(Ma^2), exceeds ~10 %:
                         # a run past it has left the resolved (low-Mach) regime
-COLOURS = single.COLOURS
 
 
 def _f(v, spec=".3g"):
@@ -423,12 +423,12 @@ def build(work: Path, cfg: dict):
                 pass
     if first:
         try:
-            add("fig4_snapshots.png", single.fig_snapshots(first[0]),
+            add("fig4_snapshots.png", single_fig.fig_snapshots(first[0]),
                 f"Fig. 4 analogue, one sample (seed {e.seeds[0]}, C/d = {first[0].cohesion:g} N/m): fluid speed "
                 "|u| and the disks at up to four stages of erosion.")
         except Exception:  # noqa: BLE001 - no fields written (e.g. a run too short for one)
             pass
-        add("bond_failures.png", single.fig_bond_failures(first),
+        add("bond_failures.png", single_fig.fig_bond_failures(first),
             f"One sample (seed {e.seeds[0]}): bond failures against time and position along the sample, "
             "grain-to-wall bonds (crosses) and grain-to-grain bonds (dots), per cohesion.")
 
@@ -574,7 +574,7 @@ def build(work: Path, cfg: dict):
                            "mlups": 0.0, **{k: (v if not isinstance(v, dict) else v.get("value"))
                                             for k, v in r.items() if k not in ("series", "snap")}}
                           for r in main_recs]}]
-    result = hreport.make_result(CASE, TITLE, single.REFERENCE, params, variants, thresholds, figs,
+    result = hreport.make_result(CASE, TITLE, REFERENCE, params, variants, thresholds, figs,
                                  str(cfg.get("mode")), kind="validation")
     result["findings"] = [{"key": fd.key, "verdict": fd.verdict, "value": fd.ci.value, "lo": fd.ci.lo,
                            "hi": fd.ci.hi, "criterion": fd.criterion.text()} for fd in found]
@@ -593,7 +593,7 @@ def main(argv=None) -> int:
     if section:  # the deterministic quantities per seed, baseline and now (case.py gates on them)
         result["baseline"] = het_baseline.compare(a.work, campaign_mod.Campaign(cfg), section)
         blocks = blocks + het_baseline.report_blocks(result["baseline"])
-    folder = single.write(result, pngs, blocks, a.reports)
+    folder = hreport.write_report(result, pngs, a.reports, blocks=blocks, prune=True)
     for fd in found:
         print(f"[het] ({fd.key}) {fd.verdict.upper():15s} {fd.ci.text()} (criterion {fd.criterion.text()})")
     print(f"[het] verdict {result['verdict'].upper()} -> {folder / 'report.html'}")

@@ -56,7 +56,7 @@ def figures(work: Path, camp) -> list:
 
 
 def report_blocks(cmp: dict) -> list:
-    """Blocks of the HET report (validation/het/report.py render): baseline and now of every figure."""
+    """Blocks of the HET report (rendered by harness.report): baseline and now of every figure."""
     head = f"Regression baseline: the deterministic quantities per seed ({cmp.get('status')}, mode {cmp.get('mode')})"
     if cmp.get("status") != "compared":
         return [("h2", head), ("p", f"No committed baseline for this mode ({cmp.get('path')}).")]

@@ -166,23 +166,46 @@ def _md_cell(s: str) -> str:
     return s.replace("|", "\\|")
 
 
-def render_markdown(result: dict, notes: list) -> str:
+# A report body is a list of blocks: ("h2", heading), ("p", text), ("table", header, rows) and
+# ("fig", png file, caption); figures are numbered in their order. render_markdown/render_html put
+# the title and verdict on top of the blocks (those of result_blocks unless a case gives its own).
+
+def result_blocks(result: dict, notes: list = ()) -> list:
+    """The body of a case's report: what is compared, the notes, the tables of result.json, figures."""
     ref = result["reference"]
+    blocks = [("h2", "What is compared"), ("p", ref["description"]), ("p", f"Reference: {ref['source']}")]
+    blocks += [("p", p) for p in list(notes) + baseline_notes(result)]
+    for heading, head, rows in _tables(result):
+        blocks += [("h2", heading), ("table", head, rows)]
+    blocks.append(("h2", "Figures"))
+    blocks += [("fig", f["file"], f["caption"]) for f in result["figures"]]
+    return blocks
+
+
+def _shows_baseline(result: dict) -> bool:
+    return bool(result.get("baseline")) and result["baseline"].get("status") != "no policy"
+
+
+def render_markdown(result: dict, notes: list = (), blocks: list | None = None) -> str:
     lines = [f"# {result['title']}", "",
              f"**Verdict: {result['verdict'].upper()}** — case `{result['case']}`, "
              f"kind {result['kind']}, mode `{result['mode']}`, generated {result['generated']}", "",
-             *([f"**{baseline_heading(result['baseline'])}**", ""] if result.get("baseline")
-               and result["baseline"].get("status") != "no policy" else []),
-             "## What is compared", "", ref["description"], "", f"Reference: {ref['source']}", ""]
-    lines += [p + "\n" for p in list(notes) + baseline_notes(result)]
-    for heading, head, rows in _tables(result):
-        lines += [f"## {heading}", "", "| " + " | ".join(_md_cell(h) for h in head) + " |",
-                  "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(_md_cell(c) for c in r) + " |" for r in rows]
-        lines.append("")
-    lines += ["## Figures", ""]
-    for k, fig in enumerate(result["figures"], 1):
-        lines += [f"![Figure {k}]({fig['file']})", "", f"*Figure {k}: {fig['caption']}*", ""]
+             *([f"**{baseline_heading(result['baseline'])}**", ""] if _shows_baseline(result) else [])]
+    nfig = 0
+    for b in result_blocks(result, notes) if blocks is None else blocks:
+        if b[0] == "h2":
+            lines += [f"## {b[1]}", ""]
+        elif b[0] == "p":
+            lines += [b[1], ""]
+        elif b[0] == "table":
+            lines += ["| " + " | ".join(_md_cell(str(h)) for h in b[1]) + " |", "|" + "---|" * len(b[1])]
+            lines += ["| " + " | ".join(_md_cell(str(c)) for c in r) + " |" for r in b[2]]
+            lines.append("")
+        elif b[0] == "fig":
+            nfig += 1
+            lines += [f"![Figure {nfig}]({b[1]})", "", f"*Figure {nfig}: {b[2]}*", ""]
+        else:
+            raise ValueError(f"unknown report block {b[0]!r}")
     return "\n".join(lines)
 
 
@@ -202,15 +225,14 @@ def _inline_html(text: str) -> str:
 def _cell_html(c: str) -> str:
     if c in ("PASS", "FAIL"):
         return f'<td class="{c.lower()}">{c}</td>'
-    if c in ("WORSE", "CHANGED", "MISSING", "worse", "changed", "missing"):
+    if c in ("WORSE", "CHANGED", "MISSING", "worse", "changed", "missing", "NOT REPRODUCED"):
         return f'<td class="fail">{c}</td>'
-    if c.startswith("better"):
+    if c.startswith("better") or c == "REPRODUCED":
         return f'<td class="pass">{c}</td>'
     return f"<td>{_inline_html(c)}</td>"
 
 
-def render_html(result: dict, notes: list, pngs: dict) -> str:
-    ref = result["reference"]
+def render_html(result: dict, notes: list = (), pngs: dict | None = None, blocks: list | None = None) -> str:
     v = result["verdict"]
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'>"
              f"<title>{html.escape(result['title'])}</title><style>{CSS}</style></head><body>",
@@ -220,46 +242,65 @@ def render_html(result: dict, notes: list, pngs: dict) -> str:
              f"mode <code>{html.escape(result['mode'])}</code>, generated "
              f"{html.escape(result['generated'])}</p>",
              *([f"<p><b>{html.escape(baseline_heading(result['baseline']))}</b></p>"]
-               if result.get("baseline") and result["baseline"].get("status") != "no policy" else []),
-             "<h2>What is compared</h2>", f"<p>{_inline_html(ref['description'])}</p>",
-             f"<p>Reference: {_inline_html(ref['source'])}</p>"]
-    parts += [f"<p>{_inline_html(p)}</p>" for p in list(notes) + baseline_notes(result)]
-    for heading, head, rows in _tables(result):
-        parts.append(f"<h2>{html.escape(heading)}</h2><table><tr>"
-                     + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
-        parts += ["<tr>" + "".join(_cell_html(c) for c in r) + "</tr>" for r in rows]
-        parts.append("</table>")
-    parts.append("<h2>Figures</h2>")
-    for k, fig in enumerate(result["figures"], 1):
-        data = base64.b64encode(pngs[fig["file"]]).decode("ascii")
-        parts.append(f"<figure><img alt='Figure {k}' src='data:image/png;base64,{data}'>"
-                     f"<figcaption>Figure {k}: {_inline_html(fig['caption'])}</figcaption>"
-                     "</figure>")
+               if _shows_baseline(result) else [])]
+    nfig, prev = 0, None
+    for b in result_blocks(result, notes) if blocks is None else blocks:
+        if b[0] == "h2":
+            parts.append(f"<h2>{html.escape(b[1])}</h2>")
+        elif b[0] == "p":
+            parts.append(f"<p>{_inline_html(b[1])}</p>")
+        elif b[0] == "table":
+            head = "<table><tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in b[1]) + "</tr>"
+            if prev == "h2":  # a table under its heading starts on the heading's line
+                parts[-1] += head
+            else:
+                parts.append(head)
+            parts += ["<tr>" + "".join(_cell_html(str(c)) for c in r) + "</tr>" for r in b[2]]
+            parts.append("</table>")
+        elif b[0] == "fig":
+            nfig += 1
+            data = base64.b64encode((pngs or {})[b[1]]).decode("ascii")
+            parts.append(f"<figure><img alt='Figure {nfig}' src='data:image/png;base64,{data}'>"
+                         f"<figcaption>Figure {nfig}: {_inline_html(b[2])}</figcaption>"
+                         "</figure>")
+        else:
+            raise ValueError(f"unknown report block {b[0]!r}")
+        prev = b[0]
     parts.append("</body></html>")
     return "\n".join(parts)
 
 
 def _json_safe(obj):
-    """NaN/inf are not JSON: write them as null."""
+    """NaN/inf are not JSON: write them as null; numpy scalars as Python numbers."""
+    if type(obj).__module__ == "numpy" and hasattr(obj, "item"):
+        obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
+        return {str(k): _json_safe(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [_json_safe(v) for v in obj]
     return obj
 
 
-def write_report(result: dict, pngs: dict, reports_root, notes: list = ()) -> Path:
-    """Write result.json, report.md, report.html and the PNGs; return the case's report folder."""
+def write_report(result: dict, pngs: dict, reports_root, notes: list = (), blocks: list | None = None,
+                 prune: bool = False) -> Path:
+    """Write result.json, report.md, report.html and the PNGs; return the case's report folder.
+    blocks: the report's body, if not that of result_blocks; prune: delete the folder's PNGs that
+    are not the report's."""
     missing = [f["file"] for f in result["figures"] if f["file"] not in pngs]
+    missing += [b[1] for b in blocks or () if b[0] == "fig" and b[1] not in pngs]
     if missing:
         raise ValueError(f"figures without PNG data: {missing}")
     folder = Path(reports_root) / result["kind"] / result["case"]
     folder.mkdir(parents=True, exist_ok=True)
+    if prune:
+        for old in folder.glob("*.png"):
+            if old.name not in pngs:
+                old.unlink()
     (folder / "result.json").write_text(json.dumps(_json_safe(result), indent=2) + "\n")
     for name, data in pngs.items():
         (folder / name).write_bytes(data)
-    (folder / "report.md").write_text(render_markdown(result, list(notes)))
-    (folder / "report.html").write_text(render_html(result, list(notes), pngs))
+    (folder / "report.md").write_text(render_markdown(result, list(notes), blocks))
+    (folder / "report.html").write_text(render_html(result, list(notes), pngs, blocks))
     return folder

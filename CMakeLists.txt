@@ -14,7 +14,6 @@ option(LBDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(LBDE_NATIVE "Tune for the build machine (-march=native)" OFF)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(GSL REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -16,7 +16,7 @@ add_test(NAME validation.het.workflow
 set_tests_properties(validation.het.workflow PROPERTIES LABELS validation
   ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1;LBDE=$<TARGET_FILE:lbde>" TIMEOUT 900)
 
-# The HET analysis chain (diameter, rate, GSL fits, Bonelli-Brivois synthetic series to 1e-6) and the
+# The HET analysis chain (diameter, rate, least-squares fits, Bonelli-Brivois synthetic series to 1e-6) and the
 # ensemble statistics (bootstrap intervals, censoring, verdicts).
 add_test(NAME validation.het.analysis.pytest
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/het/analysis/tests)

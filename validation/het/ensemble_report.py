@@ -556,7 +556,7 @@ def build(work: Path, cfg: dict):
                      "(validation/het/workflow). The per-run measurements are those of the single-sample "
                      "report (analysis/pipeline.py: Me/M0, the rate per unit pipe area from a local "
                      "least-squares slope, the hole diameter from the solid-fraction profile, tau by eq. 10, "
-                     "the GSL fit of eq. 9). The ensemble statistics and verdicts are in analysis/stats.py "
+                     "the least-squares fit of eq. 9). The ensemble statistics and verdicts are in analysis/stats.py "
                      "and analysis/ensemble.py; the criteria in analysis/findings.py and "
                      "analysis/ensemble.py, next to the paper's statements."),
                ("h2", "Figures")]

@@ -76,7 +76,7 @@ def build(run_dirs, extra_dirs, mode: str, window: float | None):
         "least-squares slope over the window W; dots: the snapshot times used in the eq. 9 fit.")
     add("fig7_rate_tau.png", fig_rate_tau(runs),
         "Fig. 7 analogue: erosion rate against the wall shear stress tau = (D/2) dP / L (eq. 10) while "
-        "D/H <= 0.75, with the GSL least-squares fits of eq. 9 on the increasing part of the rate.")
+        "D/H <= 0.75, with the least-squares fits of eq. 9 on the increasing part of the rate.")
     add("hole_diameter.png", fig_diameter(runs),
         "Mean hole diameter D/H from the solid-fraction profile (markers) and from the eroded mass "
         "(dashed, D_mass = d_h + Me/(rho_d L t)), with the 75 % limit of the eq. 10 evaluation.")

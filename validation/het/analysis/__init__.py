@@ -5,7 +5,7 @@ investigate internal erosion in soil', Proc. 2nd International Symposium on Comp
 Geomechanics (ComGeo II), Cavtat-Dubrovnik, 2011; sections 2.4 and 3 (eqs. 9 and 10, Figs. 4-7).
 
 Modules:
-    gsl_fit    least-squares straight lines through GSL (gsl_fit_linear, gsl_fit_wlinear) via ctypes
+    linefit    least-squares straight line with the covariance of its coefficients (numpy)
     rundata    load one HET run directory (summary.json, het_meta.json, timeseries.csv, ...)
     erosion    eroded fraction Me/M0, erosion rate per unit pipe area, times to a fraction, tau (eq. 10)
     diameter   solid-fraction profile phi(y) across the sample and the mean hole diameter D(t)

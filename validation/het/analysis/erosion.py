@@ -12,7 +12,7 @@ Definitions (paper section 3):
                slot section balances the shear on its two walls 2 L tau, per unit depth).
 
 Differentiation: Me(t) of discrete grains is a staircase, so dMe/dt is the slope of a least-squares
-line (GSL) through the samples of Me in a centred time window [t - W/2, t + W/2]; it is evaluated
+line (linefit, numpy) through the samples of Me in a centred time window [t - W/2, t + W/2]; it is evaluated
 only where the whole window lies inside the record (no one-sided estimates at the ends). For a smooth
 Me the bias of this estimate is Me''' Sum(s^4) / (6 Sum(s^2)) (s: offsets in the window), second
 order in W. The default W (default_window) spans 1/20 of the active erosion period, so that about
@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from . import gsl_fit
+from . import linefit
 
 DEFAULT_WINDOW_FRACTION = 1.0 / 20.0  # W = this x (time to 95 % of the final Me - onset time)
 MIN_WINDOW_SAMPLES = 5                # ... and at least this many sample intervals
@@ -84,7 +84,7 @@ def default_window(t, me) -> float | None:
 
 
 def local_slope(t, y, t_eval, window: float, min_points: int = 3):
-    """dy/dt at each t_eval: slope of the least-squares line (GSL) through the samples with
+    """dy/dt at each t_eval: slope of the least-squares line (linefit) through the samples with
     |t - t_eval| <= W/2. NaN where the window leaves the record or holds < min_points samples."""
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -103,7 +103,7 @@ def local_slope(t, y, t_eval, window: float, min_points: int = 3):
         if np.all(ys == ys[0]):
             out[k] = 0.0  # flat stretch of the staircase: no erosion in the window
             continue
-        out[k] = gsl_fit.slope(t[a:b] - te[k], ys)  # slope of the local least-squares line
+        out[k] = linefit.slope(t[a:b] - te[k], ys)  # slope of the local least-squares line
     return out if np.ndim(t_eval) else out[0]
 
 

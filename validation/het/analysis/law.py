@@ -7,8 +7,9 @@ Points used (paper section 3):
     the points above ("only the first increasing part of erosion rate is considered");
   * rate > 0, and tau > tau_c: the fit is repeated without the points at tau <= tau_c of the previous
     fit until the selection no longer changes (eq. 9 holds only above tau_c).
-The line rate = c0 + c1 tau is fitted with GSL (gsl_fit_linear): k_d = c1, tau_c = -c0 / c1; the
-standard error of tau_c propagates GSL's covariance of (c0, c1) to first order (delta method).
+The line rate = c0 + c1 tau is fitted by ordinary least squares (linefit.linear): k_d = c1,
+tau_c = -c0 / c1; the standard error of tau_c propagates the covariance of (c0, c1) to first order
+(delta method).
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import gsl_fit
+from . import linefit
 
 MAX_D_OVER_H = 0.75
 MAX_ITERATIONS = 20
@@ -34,14 +35,14 @@ class LawFit:
     r2: float = float("nan")
     n: int = 0
     selected: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
-    line: gsl_fit.LinearFit | None = None
+    line: linefit.LinearFit | None = None
 
     def as_dict(self) -> dict:
         return {"ok": self.ok, "reason": self.reason, "k_d": self.k_d, "tau_c": self.tau_c,
                 "se_k_d": self.se_k_d, "se_tau_c": self.se_tau_c, "r2": self.r2, "n": self.n}
 
 
-def tau_c_and_error(line: gsl_fit.LinearFit) -> tuple[float, float]:
+def tau_c_and_error(line: linefit.LinearFit) -> tuple[float, float]:
     """tau_c = -c0 / c1 (paper eq. 9 written as rate = c0 + c1 tau) and its standard error from
     var = cov00 / c1^2 - 2 c0 cov01 / c1^3 + c0^2 cov11 / c1^4 (first-order propagation)."""
     c0, c1 = line.c0, line.c1
@@ -75,7 +76,7 @@ def fit_erosion_law(t, tau, rate, d_over_h, max_d_over_h: float = MAX_D_OVER_H) 
                       selected=sel)
     base = sel.copy()
     for _ in range(MAX_ITERATIONS):
-        line = gsl_fit.linear(tau[sel], rate[sel])
+        line = linefit.linear(tau[sel], rate[sel])
         if not line.c1 > 0:
             return LawFit(False, f"fitted slope k_d = {line.c1:.3g} is not positive", selected=sel,
                           line=line, n=int(sel.sum()), k_d=line.c1, r2=line.r2)

@@ -171,7 +171,7 @@ def method_notes(runs) -> list:
         "taken out by the outlet sink, mass convention m = rho_s pi r^2 t); M0 from het_meta.json.",
         f"Erosion rate per unit pipe area: rate = (1/A) dMe/dt with A = 2 L t (both walls of the 2D "
         f"slot over the sample length; A = {a.area:.4g} m^2, constant as the slot widens). dMe/dt is the "
-        "slope of the least-squares line (GSL gsl_fit_linear) through the samples of Me in a centred "
+        "slope of the least-squares line (ordinary least squares, numpy) through the samples of Me in a centred "
         "window of width W, evaluated only where the whole window lies in the record; W is 1/20 of the "
         "active erosion period (onset to 95 % of the final Me), at least 5 sample intervals, so that a "
         "window holds about 5 % of the eroded grains and the staircase of discrete grains is averaged.",
@@ -187,8 +187,8 @@ def method_notes(runs) -> list:
         "Shear stress: tau = (D/2) dP / L (paper eq. 10), used while D/H <= 0.75 as in the paper.",
         "Fit of eq. 9: the rate at the snapshot times against tau, using only the first increasing part "
         "of the rate (samples up to the rate peak, D/H <= 0.75, rate > 0), then iterated to keep only "
-        "tau > tau_c; GSL gsl_fit_linear gives rate = c0 + c1 tau, k_d = c1, tau_c = -c0/c1, standard "
-        "errors from GSL's covariance (scaled by the residual variance), propagated to tau_c to first "
+        "tau > tau_c; ordinary least squares (numpy) gives rate = c0 + c1 tau, k_d = c1, tau_c = -c0/c1, standard "
+        "errors from the covariance of the fit (scaled by the residual variance), propagated to tau_c to first "
         "order. The chain is tested on the analytic 2D HET solution of Bonelli & Brivois (2008), where it "
         "recovers k_d and tau_c to 1e-6 (analysis/tests).",
     ]

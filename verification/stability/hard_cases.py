@@ -103,7 +103,7 @@ def hard_cases(case, mode):
             ("DEM-only dt = 1.01 dt_crit", {"dem.dt": 1.01 * dt_crit}, "dem.dt"),
             ("disk-disk overlap 4 % of r", {"particles.1.x": x0 + 2 * rp - 0.04 * rp}, None),
             ("disk-disk overlap 12.5 % of r", {"particles.1.x": x0 + 2 * rp - 0.125 * rp}, "particles.1.x"),
-            ("disk-disk overlap 75 % of r (was: exit 3 at step 0)", {"particles.1.x": x0 + 2 * rp - 0.75 * rp},
+            ("disk-disk overlap 75 % of r", {"particles.1.x": x0 + 2 * rp - 0.75 * rp},
              "particles.1.x"),
             ("disk-wall overlap 10 % of r", {"particles.0.y": 0.9 * rp}, "particles.0.x")):
         raw = run_raw(case.lbde, PAIR, w / f"pair_{len(rows)}", sets)
@@ -166,13 +166,13 @@ def study(case):
                  "H^3 (p_in - p_out) / (12 nu L) (constant kinematic viscosity: linear in the density drop), and the "
                  "non-uniformity of the column flux along x.")
     case.notes += [
-        "Hard cases refused before the run by this case's changes to the scene validation "
+        "Hard cases refused before the run by the scene validation "
         "(solver/scene/scene_loader.cpp, dem_scene_loader.cpp): a pressure side or initial pressure with lattice "
-        "density <= 0 (was: exit 3 at the first scan); an initial or imposed disk surface speed above 0.1 C (was: "
-        "ran silently, diverging near 0.5 C); a disk under 4 nodes across as the fluid sees it (was: ran silently, "
-        "and a disk under one node covered no node, zero hydrodynamic force); a disk-disk initial overlap above 5 % "
-        "of the smaller radius between disks of which one is free (was: ran, the disks thrown apart, or exit 3 at "
-        "step 0 beyond 50 %). Already refused: DE step above the critical one (dem.dt, coupling.substeps), disk-wall "
+        "density <= 0; an initial or imposed disk surface speed above 0.1 C (such a run diverges near 0.5 C); a "
+        "disk under 4 nodes across as the fluid sees it (a disk under one node covers no node and feels no "
+        "hydrodynamic force); a disk-disk initial overlap above 5 % of the smaller radius between disks of which "
+        "one is free (the overlap throws the disks apart). Also refused: DE step above the critical one (dem.dt, "
+        "coupling.substeps), disk-wall "
         "overlap above 5 %, disk centre outside the domain. Zou-He pressure ratios up to 10 are handled (stable, mass "
         "flux within 1.3-2.9 % of lubrication); their limit is the Mach number, which lbde info estimates.",
         "Run-time checks (solver/sim/run_loop.cpp check_disks, at the divergence-scan cadence): a disk whose "

@@ -23,6 +23,16 @@ MARKERS = "osD^v<>ph*"
 TINY = 1e-17  # floor for log plots of exact (round-off level) errors
 
 
+def label_axes(ax, xlabel: str, ylabel: str, title: str, title_size: float = 10, legend_size: float = 8,
+               which: str = "major"):
+    """Axis labels, the title, a light grid and the legend: the finish of most report figures."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=title_size)
+    ax.grid(True, which=which, alpha=0.3)
+    ax.legend(fontsize=legend_size)
+
+
 def png_bytes(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")

@@ -2,13 +2,15 @@
 the step split."""
 from __future__ import annotations
 
-import matplotlib.pyplot as plt  # the case's harness sets the Agg backend first
+from harness import figures as hfig  # sets the Agg backend before pyplot
+
+import matplotlib.pyplot as plt  # noqa: E402
 
 from performance.targets import BYTES_PER_UPDATE_MIN, TARGET_DEM_1, TARGET_DEM_2
 
 
 def add_figures(case, m, threads, sweep, bw, scaling, dem, split):
-    # ---- figures ----
+    """The four figures of the report, added to the case."""
     caches = {c["level"]: c["size_bytes"] for c in m.get("caches", []) if c["type"] in ("Unified", "Data")}
     fig, ax = plt.subplots(figsize=(7.2, 4.6))
     for (store, t), pts in sorted(sweep.items()):
@@ -26,11 +28,9 @@ def add_figures(case, m, threads, sweep, bw, scaling, dem, split):
         if lvl >= 2:
             ax.axvline(size / 2**20, color="0.6", lw=0.8)
             ax.text(size / 2**20, ax.get_ylim()[1] * 0.97, f" L{lvl}", va="top", fontsize=8, color="0.4")
-    ax.set_xlabel("working set: the population array(s) the step touches [MiB]")
-    ax.set_ylabel("MLUPS (best repetition)")
-    ax.set_title("BGK step against the lattice size (cache-resident to memory-bound)", fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    hfig.label_axes(ax, "working set: the population array(s) the step touches [MiB]",
+                    "MLUPS (best repetition)", "BGK step against the lattice size (cache-resident to memory-bound)",
+                    legend_size=7, which="both")
     case.add_figure("mlups_vs_size.png", fig,
                     "MLUPS of the BGK step (doubly periodic, double) "
                  "against the size of the population arrays it touches (one in place, two otherwise): in "
@@ -65,11 +65,8 @@ def add_figures(case, m, threads, sweep, bw, scaling, dem, split):
     for t, goal in ((1, TARGET_DEM_1), (2, TARGET_DEM_2)):
         if t in threads:
             ax.axhline(1e9 / goal, ls=":", color="C%d" % (t - 1), label=f"target {goal:g} disk-steps/s ({t} thr.)")
-    ax.set_xlabel("disks in the bonded packing")
-    ax.set_ylabel("wall time per disk-step [ns] (log)")
-    ax.set_title("DEM cost per disk-step against N", fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    hfig.label_axes(ax, "disks in the bonded packing", "wall time per disk-step [ns] (log)",
+                    "DEM cost per disk-step against N", which="both")
     case.add_figure("dem_cost.png", fig,
                     "Wall time per disk-step of dense bonded packings at rest "
                  "(coordination about 4) against the number of disks; dotted: the targets.")

@@ -6,7 +6,7 @@ import numpy as np
 from analysis import law, rundata
 from analysis.bonds import read_bond_breaks
 from analysis.pipeline import RunAnalysis
-from harness import figures as hfig  # noqa: F401  (sets the backend)
+from harness import figures as hfig  # sets the Agg backend before pyplot
 
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
@@ -25,11 +25,7 @@ def fig_eroded_fraction(runs):
     ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
     for lv in (0.25, 0.5):
         ax.axhline(lv, color="0.7", lw=0.6, ls="--")
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("eroded fraction Me / M0 [-]")
-    ax.set_title("Fig. 5 analogue: eroded mass fraction", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    hfig.label_axes(ax, "time t [s]", "eroded fraction Me / M0 [-]", "Fig. 5 analogue: eroded mass fraction")
     return fig
 
 
@@ -41,11 +37,8 @@ def fig_rate_time(runs):
                 label=f"{label(a)} (W = {num(a.window, '.3g')} s)")
         sel = a.fit.selected if a.fit.selected.size == a.t_snap.size else np.zeros(a.t_snap.size, bool)
         ax.plot(a.t_snap[sel], a.rate_snap[sel], "o", color=COLOURS[k % 6], ms=3)
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("erosion rate (1/A) dMe/dt [kg m$^{-2}$ s$^{-1}$]")
-    ax.set_title("Fig. 6 analogue: erosion rate per unit pipe area (dots: points of the fit)", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    hfig.label_axes(ax, "time t [s]", "erosion rate (1/A) dMe/dt [kg m$^{-2}$ s$^{-1}$]",
+                    "Fig. 6 analogue: erosion rate per unit pipe area (dots: points of the fit)")
     return fig
 
 
@@ -62,12 +55,10 @@ def fig_rate_tau(runs):
             ax.plot(tt, a.fit.k_d * (tt - a.fit.tau_c), "-", color=c, lw=1.2,
                     label=f"fit: k_d = {a.fit.k_d:.3g} s/m, tau_c = {a.fit.tau_c:.3g} Pa, "
                           f"R² = {a.fit.r2:.3f}")
-    ax.set_xlabel("wall shear stress tau = R dP / L [Pa]")
-    ax.set_ylabel("erosion rate [kg m$^{-2}$ s$^{-1}$]")
-    ax.set_title("Fig. 7 analogue: erosion rate against shear stress, eq. 9 fits\n"
-                 "(filled: increasing part used in the fit; open: other points, D/H <= 0.75)", fontsize=9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    hfig.label_axes(ax, "wall shear stress tau = R dP / L [Pa]", "erosion rate [kg m$^{-2}$ s$^{-1}$]",
+                    "Fig. 7 analogue: erosion rate against shear stress, eq. 9 fits\n"
+                    "(filled: increasing part used in the fit; open: other points, D/H <= 0.75)",
+                    title_size=9, legend_size=7)
     return fig
 
 
@@ -78,11 +69,8 @@ def fig_diameter(runs):
         ax.plot(a.t_snap, a.D / a.H, "o-", color=c, ms=3, lw=1, label=f"{label(a)}: profile")
         ax.plot(a.t_snap, a.D_mass / a.H, "--", color=c, lw=1, label=f"{label(a)}: from Me")
     ax.axhline(law.MAX_D_OVER_H, color="0.4", ls=":", lw=1, label="D/H = 0.75 (end of eq. 10 use)")
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("hole diameter D / H [-]")
-    ax.set_title("Mean hole diameter: solid-fraction profile vs. eroded mass", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    hfig.label_axes(ax, "time t [s]", "hole diameter D / H [-]",
+                    "Mean hole diameter: solid-fraction profile vs. eroded mass", legend_size=7)
     return fig
 
 
@@ -95,11 +83,8 @@ def fig_profiles(a: RunAnalysis):
         ax.plot(y / a.H, phi, lw=1.1, label=f"t = {a.t_snap[k]:.3g} s, D/H = {a.D[k] / a.H:.3f}")
     ax.axhline(0.5 * a.phi_intact, color="k", ls="--", lw=0.8,
                label=f"threshold 0.5 x phi_intact = {0.5 * a.phi_intact:.3f}")
-    ax.set_xlabel("y / H [-]")
-    ax.set_ylabel("solid fraction phi_w(y) over the sample length [-]")
-    ax.set_title(f"Cross-section profiles, {label(a)} (band w = d_mean)", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    hfig.label_axes(ax, "y / H [-]", "solid fraction phi_w(y) over the sample length [-]",
+                    f"Cross-section profiles, {label(a)} (band w = d_mean)", legend_size=7)
     return fig
 
 

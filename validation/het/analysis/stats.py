@@ -46,10 +46,13 @@ def _finite(values) -> np.ndarray:
 
 def bootstrap_units(stat, n_units: int, resamples: int = 4000, level: float = 0.95, seed: int = 0) -> Interval:
     """Percentile bootstrap of stat(indices) over n_units units (indices drawn with replacement).
-    stat returns a float (nan or inf allowed: nan = undefined, dropped; inf is kept as a value)."""
+    stat returns a float (nan or inf allowed: nan = undefined, dropped; inf is kept as a value). A
+    statistic undefined on the sample itself (nan) has no interval."""
     value = float(stat(np.arange(n_units))) if n_units else float("nan")
     if n_units == 0:
         return Interval(value, float("nan"), float("nan"), 0, 1.0)
+    if math.isnan(value):  # undefined on the sample itself: no interval (resamples repeating a unit
+        return Interval(value, float("nan"), float("nan"), n_units, 1.0)  # could define it spuriously)
     rng = np.random.default_rng(seed)
     draws = rng.integers(0, n_units, size=(resamples, n_units))
     vals = np.array([float(stat(ix)) for ix in draws])

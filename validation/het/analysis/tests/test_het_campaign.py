@@ -25,6 +25,18 @@ def test_default_is_paired_seeds_by_cohesions_at_the_papers_dp():
                                                    for C in {r["C"] for r in main}}
 
 
+def test_default_reduced_damping_study_shares_its_default_level_with_the_main_runs():
+    c = camp("default.yaml")
+    st = c.studies["damping"]
+    base = next(lv for lv in st["levels"] if lv["default"])
+    other = [lv for lv in st["levels"] if not lv["default"]]
+    assert set(base["tags"]) <= set(c.groups["main"])  # paired with the main ensemble, no extra run
+    assert len(other) == 1 and all(c.runs[t]["sets"] == ["dem.local_damping=0.2"] for t in other[0]["tags"])
+    assert {(c.runs[t]["seed"], c.runs[t]["C"]) for t in other[0]["tags"]} == {(s, C) for s in (2011, 2012)
+                                                                              for C in (0.25, 2.53)}
+    assert len(c.runs) == len(c.groups["main"]) + len(other[0]["tags"])
+
+
 def test_full_has_ten_seeds_studies_sharing_the_default_level_grid_and_regime():
     c = camp("full.yaml")
     assert len({c.runs[t]["seed"] for t in c.groups["main"]}) >= 10
@@ -78,7 +90,7 @@ def test_collapse_score_prefers_the_loading_that_holds_every_cohesion():
 def test_progress_counts_finished_runs_and_extrapolates_the_eta(tmp_path):
     import json
     cfg = campaign.load_config([WF / "config" / "default.yaml"])
-    cfg.update(seeds=[1], cohesions=[0.25, 1.01], T=1.0, cores=2)
+    cfg.update(seeds=[1], cohesions=[0.25, 1.01], T=1.0, cores=2, studies={})  # two runs
     c = campaign.Campaign(cfg)
     done, running = sorted(c.runs)
     n = c.lb_steps(done)

@@ -163,3 +163,11 @@ def test_effect_of_a_choice_is_paired_over_the_seeds():
     assert d.value == pytest.approx(0.05) and d.lo == pytest.approx(0.05) and d.hi == pytest.approx(0.05)
     unpaired = stats.bootstrap_mean([r["r2"] for r in shifted], resamples=400)
     assert unpaired.hi - unpaired.lo > 0.01
+
+
+def test_a_statistic_undefined_on_the_sample_has_no_interval():
+    # defined only when some unit appears twice (as a resample can make it): undefined on the sample
+    def stat(ix):
+        return 1.0 if len(set(ix.tolist())) < len(ix) else float("nan")
+    ci = stats.bootstrap_units(stat, 3, resamples=200, seed=1)
+    assert math.isnan(ci.value) and math.isnan(ci.lo) and math.isnan(ci.hi)

@@ -29,8 +29,8 @@ Reference
       12, 13, ..., 23; 24, 26, ..., 46), in the gate octaves k = 0, 1 of M = 6, m = 6, ..., 11
       (R/h = 6, ..., 11; 12, 14, ..., 22). The size of the staircase error in an octave is its RMS
       over the octave's resolutions: the error jumps pseudo-randomly with the sub-grid geometry, so
-      the RMS is a sample estimate, and full mode's twelve resolutions per octave (six until
-      2026-12-17) narrow its sampling spread by about 1/sqrt(2). The observed order between octaves
+      the RMS is a sample estimate, and full mode's twelve resolutions per octave narrow its
+      sampling spread (about 1/sqrt(2) of six's). The observed order between octaves
       is p = log2(RMS_k / RMS_k+1).
 
 Measured

@@ -75,6 +75,8 @@ CASES = [
     ("bad_bool", [("vtk = false", 'vtk = "no"')], "key 'output.vtk': expected true or false"),
     ("syntax_error", [("lambda = 0.9", "lambda = = 0.9")], "TOML syntax error"),
     ("acceleration_inf", [("acceleration = [1.0e-3, 0.0]", "acceleration = [inf, 0.0]")], "key 'force.acceleration': must be finite"),
+    ("stop_when_empty_without_dem", [("steps = 5", "steps = 5\nstop_when_empty = true")],
+     "key 'run.stop_when_empty': the scene has no [dem] table"),
 ]
 
 

@@ -2,8 +2,8 @@
 
 Two disks fall under gravity into a sink region; with the key the run stops at the step the second
 one is removed (summary.json emptied = true, fewer steps than asked for, the same removal times as
-the run without the key); a fixed disk does not keep the run alive; a scene without discrete
-elements refuses the key with the key named.
+the run without the key); a fixed disk does not keep the run alive. A scene without discrete
+elements refuses the key (tests/test_bad_input.py).
 """
 import json
 
@@ -39,28 +39,6 @@ time = 0.1
 monitor_every = 10
 """
 
-FLUID = """[domain]
-lx = 0.01
-ly = 0.01
-h = 0.001
-[fluid]
-nu = 1.0e-6
-[collision]
-lambda = 1.0
-[boundary.left]
-type = "periodic"
-[boundary.right]
-type = "periodic"
-[boundary.bottom]
-type = "wall"
-[boundary.top]
-type = "wall"
-[run]
-steps = 10
-stop_when_empty = true
-"""
-
-
 def _run(lbde, tmp_path, name, *sets):
     scene = tmp_path / "dem.toml"
     scene.write_text(DEM)
@@ -91,10 +69,3 @@ def test_run_that_keeps_a_free_disk_runs_to_its_end(lbde, tmp_path):
     assert stop["emptied"] is False
     assert stop["steps"] == full["steps"] and len(removed) == 2
 
-
-def test_scene_without_discrete_elements_refuses_the_key(lbde, tmp_path):
-    scene = tmp_path / "fluid.toml"
-    scene.write_text(FLUID)
-    r = run(lbde, "run", scene, "--out", tmp_path / "o", "--quiet")
-    assert r.returncode == 2
-    assert "run.stop_when_empty" in r.stderr and len(r.stderr.strip().splitlines()) == 1

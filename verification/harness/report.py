@@ -28,10 +28,10 @@ ROW_HEAD = {"N": "N", "error": "error", "observed_order": "observed order", "ste
             "wall_time_s": "wall time (s)", "mlups": "MLUPS"}
 
 
-def make_row(n: int, error: float, observed_order, run=None, **extra) -> dict:
+def make_row(n: float, error: float, observed_order, run=None, **extra) -> dict:
     """One table row; steps, wall time and MLUPS come from the solver run's summary."""
     s = run.summary if run is not None else {}
-    row = {"N": int(n), "error": float(error),
+    row = {"N": int(n) if float(n).is_integer() else float(n), "error": float(error),  # R/h = 8.5 stays 8.5
            "observed_order": None if observed_order is None else float(observed_order),
            "steps": int(s.get("steps", 0)), "wall_time_s": float(s.get("wall_time_s", 0.0)),
            "mlups": float(s.get("mlups", 0.0))}

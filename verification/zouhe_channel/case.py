@@ -123,6 +123,10 @@ def measure_velocity(run, u_peak, height):
             "inlet_ux_err": analysis.max_abs_rel(f.ux[:, 0], u_ref, u_peak),
             "inlet_uy_err": analysis.max_abs_rel(f.uy[:, 0], 0.0 * y, u_peak),
             "flux_dev": flux_deviation(f)[0],
+            # the same over the two-step mean after the stop (output.mean_last = 2): the period-2 mode,
+            # which the impulsive inlet start excites and the final fields keep, averages out
+            "flux_dev_mean2": flux_deviation(runner.Fields.from_csv(run.out / "fields_mean.csv", nx, f.ux.shape[0]))[0],
+            "period2_amplitude": run.summary["steady_check"]["period2_amplitude"],
             "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged"))}
 
 
@@ -213,10 +217,14 @@ def body(case):
     for lab, r in (("(a)", rp), ("(b)", rv)):
         _, flux = flux_deviation(r.fields)
         fl.append({"label": f"{lab} N = {ns[k]}", "x": r.fields.x[0] / lx, "y": flux / flux.mean() - 1.0})
+    _, flux = flux_deviation(runner.Fields.from_csv(rv.out / "fields_mean.csv", nx_v, rv.fields.ux.shape[0]))
+    fl.append({"label": f"(b) N = {ns[k]}, two-step mean after the stop", "x": rv.fields.x[0] / lx,
+               "y": flux / flux.mean() - 1.0})
     case.add_figure("flux.png", figures.residual_figure(
         fl, "x / lx [-]", "|F_i / mean(F) - 1| [-]", "Column mass flux F_i = sum_j rho u_x"),
                     f"Deviation of the column mass flux from its mean, "
-                 f"every column including the Zou-He ones, N = {ns[k]} (limit {FLUX_LIMIT:g}).")
+                 f"every column including the Zou-He ones, N = {ns[k]} (limit {FLUX_LIMIT:g} for (a)); for (b) "
+                 "also over the two-step mean after the stop, where the period-2 mode cancels.")
     case.add_figure("convergence.png", figures.convergence_figure(
         [{"label": "(a) pressure-driven, x = lx/2", "N": ns, "error": err_p, "order": order_p},
          {"label": "(b) velocity inlet, x = lx/2", "N": ns, "error": err_v, "order": order_v}]),
@@ -245,6 +253,12 @@ def body(case):
         "the column fluxes alternate by +-5.5 % at N = 8 (the same number in an independent numpy "
         "D2Q9 implementation), so it is a property of the scheme and not of this solver; the "
         "column-flux threshold is what rejects it.",
+        "Variant (b) starts impulsively (the inlet velocity from the first step), which excites the "
+        "period-2 staggered mode; the steady-state check does not see it (filtered fields) and the final "
+        "fields keep it, so `flux_dev` of (b) measures that mode (its amplitude relative to max|u|: "
+        "`period2_amplitude`, from summary.json) more than the steady flux. `flux_dev_mean2` is the same "
+        "deviation over the mean of the two steps after the stop (output.mean_last = 2 in "
+        "zouhe_velocity.toml), in which the mode cancels: the column flux of the steady state.",
         "The compressible LB solution has rho u constant along the channel, so u and the "
         "pressure slope vary with the density by O(dP/(rho0 c_s^2)); that ratio (column "
         "`drho_over_rho0`) falls as 1/N^2 under diffusive scaling, so it does not spoil the order.",

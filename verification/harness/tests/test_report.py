@@ -65,3 +65,14 @@ def test_all_pass_gives_pass_and_nan_is_json_null(tmp_path):
 def test_no_thresholds_is_fail():
     res = fake_result()
     assert report.make_result("c", "t", res["reference"], {}, [], [], [], "gate")["verdict"] == "fail"
+
+
+def test_half_integer_resolutions_keep_their_value():
+    # R/h = 8 and 8.5 are two resolutions: the table and the baseline figure names must tell them apart
+    rows = report.make_rows([8, 8.5, 9.0], [1e-2, 2e-2, 3e-2], [None, None, None], with_orders=False)
+    assert [r["N"] for r in rows] == [8, 8.5, 9]
+    assert isinstance(rows[0]["N"], int) and isinstance(rows[2]["N"], int)
+    from harness import baseline as bl
+    res = {"thresholds": [], "variants": [{"name": "simple", "rows": rows}]}
+    names = [f["name"] for f in bl.figures_from_result(res, bl.Policy(path=None))]
+    assert "simple, N = 8.5: error" in names and not any("#2" in n for n in names), names

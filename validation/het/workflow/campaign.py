@@ -245,22 +245,39 @@ def load_config(files) -> dict:
     return cfg
 
 
+def _steps_run(summary: dict) -> float | None:
+    """LB steps a finished run made: summary.json's count, or the step a diverged run stopped at."""
+    if summary.get("steps"):
+        return float(summary["steps"])
+    step = (summary.get("failure") or {}).get("step") if isinstance(summary.get("failure"), dict) else None
+    return float(step) if step else None
+
+
 def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
-    """One line: runs done / total, running, and an ETA from the LB steps left at the measured cost
-    per step (finished runs of this campaign, else the running ones, else the configured estimate)."""
+    """One line: runs done / total, running, and the ETA: the LB steps left at the measured cost per
+    step (finished runs of this campaign, else the running ones, else the configured estimate). A
+    run may end before its T (no free grain left, or diverged): the runs not yet started are expected
+    to run the share of their planned steps that the finished runs ran; the line also gives the
+    bound with every run to its T."""
     done = started = 0
-    left_steps = 0.0
+    left_started, left_unstarted = 0.0, 0.0
     spent_steps, spent_wall = 0.0, 0.0
+    ran, planned_done = 0.0, 0.0  # LB steps (x nodes) the finished runs made / had planned
     live_steps = 0.0  # LB steps (x nodes) of the unfinished runs so far
     for tag in camp.runs:
         out = work / "runs" / tag
-        total = camp.lb_steps(tag) * (H_DEFAULT / camp.h_of(tag)) ** 2  # cost ~ nodes x steps
+        scale = (H_DEFAULT / camp.h_of(tag)) ** 2  # cost ~ nodes x steps
+        total = camp.lb_steps(tag) * scale
         if (out / "het_meta.json").is_file():
             done += 1
             try:
                 s = json.loads((out / "summary.json").read_text())
+                steps = _steps_run(s)
+                if steps:
+                    ran += steps * scale
+                    planned_done += total
                 if s.get("steps") and s.get("wall_time_s"):
-                    spent_steps += float(s["steps"]) * (H_DEFAULT / camp.h_of(tag)) ** 2
+                    spent_steps += steps * scale
                     spent_wall += float(s["wall_time_s"])
             except (OSError, ValueError):
                 pass
@@ -269,10 +286,10 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
         if row is not None:
             started += 1
             frac = min(1.0, float(row["time"]) / camp.runs[tag]["T"])
-            left_steps += (1.0 - frac) * total
+            left_started += (1.0 - frac) * total
             live_steps += frac * total
         else:
-            left_steps += total
+            left_unstarted += total
     cores = max(1, int(camp.cfg.get("cores", 1)))
     if spent_steps > 0:
         ms = 1000.0 * spent_wall / spent_steps
@@ -280,11 +297,15 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
         ms = 1000.0 * elapsed * cores / live_steps
     else:
         ms = float(camp.cfg.get("ms_per_step", 4.0))
-    eta = left_steps * ms / 1000.0 / cores
+    share = ran / planned_done if planned_done > 0 else 1.0
+    to_min = ms / 1000.0 / cores / 60.0
+    eta, bound = (left_started + share * left_unstarted) * to_min, (left_started + left_unstarted) * to_min
     n = len(camp.runs)
     el = f", elapsed {elapsed / 60:.1f} min" if elapsed is not None else ""
+    expect = (f"; finished runs ran {100.0 * share:.0f} % of their planned steps, at most {bound:.1f} min with every "
+              f"run to its T" if share < 1.0 else "")
     return (f"[het campaign] runs done {done}/{n} ({100.0 * done / max(1, n):.0f} %), started and unfinished {started}{el}, "
-            f"ETA {eta / 60:.1f} min ({ms:.2g} ms per LB step on {cores} core(s))")
+            f"ETA {eta:.1f} min ({ms:.2g} ms per LB step on {cores} core(s){expect})")
 
 
 def main(argv=None) -> int:

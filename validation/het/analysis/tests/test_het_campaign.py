@@ -105,3 +105,25 @@ def test_progress_counts_finished_runs_and_extrapolates_the_eta(tmp_path):
     assert "runs done 1/2" in line and "started and unfinished 1" in line
     eta_min = 0.75 * n * 2e-3 / 2 / 60  # three quarters of a run left, 2 ms per step, two cores
     assert f"ETA {eta_min:.1f} min" in line and "2 ms per LB step" in line
+
+
+def test_progress_expects_unstarted_runs_to_end_as_early_as_the_finished_ones(tmp_path):
+    # runs end before T (no free grain left, diverged): the ETA of the runs not yet started scales with
+    # the share of their planned steps that the finished runs made, and the line also gives the bound
+    import json
+    cfg = campaign.load_config([WF / "config" / "default.yaml"])
+    cfg.update(seeds=[1, 2], cohesions=[0.25, 1.01], T=1.0, cores=2, studies={})  # four runs
+    c = campaign.Campaign(cfg)
+    tags = sorted(c.runs)
+    n = c.lb_steps(tags[0])
+    for tag, summary in ((tags[0], {"steps": n // 2, "wall_time_s": n // 2 * 2e-3, "emptied": True}),
+                         (tags[1], {"status": "diverged", "failure": {"step": n // 2}})):
+        d = tmp_path / "runs" / tag
+        d.mkdir(parents=True)
+        (d / "het_meta.json").write_text("{}")
+        (d / "summary.json").write_text(json.dumps(summary))
+    line = campaign.progress(c, tmp_path, elapsed=60.0)
+    eta_min = 2 * 0.5 * n * 2e-3 / 2 / 60   # two runs left, each expected to make half its steps
+    bound = 2 * n * 2e-3 / 2 / 60
+    assert f"ETA {eta_min:.1f} min" in line and "ran 50 % of their planned steps" in line, line
+    assert f"at most {bound:.1f} min" in line, line

@@ -158,7 +158,9 @@ def body(case):
                 x["order_of_changes"] = pair_b[i]
             else:
                 x["octave"] = i // len(OCTAVE_STEPS[case.mode])
-            x.update({"|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"])})
+            mass = runner.read_csv(r.out / "timeseries.csv")["mass"]  # fluid mass of the periodic box
+            x.update({"|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"]),
+                      "fluid mass change over the run": float(mass[-1] / mass[0] - 1.0)})
             extras.append(x)
         rows = report.make_rows(ns, errors, runs, extras, with_orders=False)
         variants.append({"name": f"{LABELS[scheme]} (error: against the Bouzidi extrapolant)", "rows": rows})
@@ -230,6 +232,13 @@ def body(case):
         "not an order of convergence (it can be negative while the error falls), hence the octaves.",
         "The force is zero to round-off: the solid map, the link set and the surface velocities are "
         "quarter-turn symmetric about the box centre; only the summation order breaks the symmetry.",
+        "The fluid mass of the closed box is not conserved exactly (column `fluid mass change over the "
+        "run`): the moving-wall term -2 alpha V_b.e_k of each link uses the density of its fluid node "
+        "(solver/coupling/README.md), and the density is not mirror-symmetric about the disk while V_b.e_k "
+        "is antisymmetric, so the terms of opposite links do not cancel. The mass changes at a steady rate, "
+        "also after the stop, and the torque (proportional to mu = rho nu) follows it in proportion: the "
+        "torque reported is the one at the stop, uncertain by the size of that column, far below the "
+        "errors against resolution.",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 

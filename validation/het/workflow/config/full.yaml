@@ -1,5 +1,5 @@
 # HET campaign, full mode (ci/report --full): ten seeds, the studies of the choices the paper leaves
-# open (one at a time), grid convergence and the regime map over dP x cohesion.
+# open (one at a time), grid convergence (d/10 and d/14) and the regime map over dP x cohesion.
 mode: full
 geometry: {l: 0.03, H: 0.01}
 seeds: [2011, 2012, 2013, 2014, 2015, 2016, 2017, 2018, 2019, 2020]
@@ -20,18 +20,20 @@ variants:
   gap_paper: ["dem.bond_gap=\"paper\""]
   safety0.4: ["dem.safety=0.4"]
   h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
-  h20: ["domain.h=2.5e-05"]                     # l/1200: d_mean/h = 20.2
-# The studies run on the first six seeds (their default level shares those seeds' main runs).
+# The studies run on the first four seeds at the lowest and highest cohesion (their default level shares
+# those seeds' main runs): 8 paired runs per level.
 studies:
   damping:
     choice: "Cundall local damping in the flow (dem.local_damping)"
-    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+    seeds: [2011, 2012, 2013, 2014]
+    cohesions: [0.25, 2.53]
     levels:
       - {label: "0 (default: the authors' practice, damped settling, undamped flow)", variant: base}
       - {label: "0.2 (YADE's default, also in the flow)", variant: damping0.2}
   radius_factor:
     choice: "hydrodynamic radius factor (coupling.radius_factor)"
-    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+    seeds: [2011, 2012, 2013, 2014]
+    cohesions: [0.25, 2.53]
     levels:
       - {label: "0.6", variant: rf0.6}
       - {label: "0.7 (default)", variant: base}
@@ -39,19 +41,22 @@ studies:
       - {label: "1.0", variant: rf1.0}
   wall_bonds:
     choice: "bonds between the sample and the walls (dem.bond_walls)"
-    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+    seeds: [2011, 2012, 2013, 2014]
+    cohesions: [0.25, 2.53]
     levels:
       - {label: "bonded to the walls (default)", variant: base}
       - {label: "no wall bonds", variant: nowallbonds}
   bond_gap:
     choice: "bond gap rule (dem.bond_gap)"
-    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+    seeds: [2011, 2012, 2013, 2014]
+    cohesions: [0.25, 2.53]
     levels:
       - {label: "stress_free (default)", variant: base}
       - {label: "paper", variant: gap_paper}
   de_safety:
     choice: "DE step safety factor (dem.safety)"
-    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+    seeds: [2011, 2012, 2013, 2014]
+    cohesions: [0.25, 2.53]
     levels:
       - {label: "0.8 (default)", variant: base}
       - {label: "0.4", variant: safety0.4}
@@ -61,7 +66,6 @@ grid:
   levels:
     - {label: "h = l/600 (d/10, default)", variant: base, d_over_h: 10.1}
     - {label: "h = l/840 (d/14)", variant: h14, d_over_h: 14.2}
-    - {label: "h = l/1200 (d/20), first 3 s", variant: h20, d_over_h: 20.2, T: 3.0}
 regime:
   seeds: [2011, 2012, 2013, 2014]
   T: 40.0

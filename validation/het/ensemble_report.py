@@ -515,7 +515,11 @@ def build(work: Path, cfg: dict):
                          "the change of the statistic from the default level, paired over the seeds [95 % CI].")]
         for name, st in camp.studies.items():
             head, rows = study_section(name, st, runs, boot)
-            blocks += [("p", f"Study `{name}`: {st['choice']}."), ("table", head, rows)]
+            specs = [camp.runs[t] for lv in st["levels"] for t in lv["tags"]]
+            on = (f"seeds {', '.join(str(x) for x in sorted({r['seed'] for r in specs}))}; C/d = "
+                  f"{', '.join(f'{x:g}' for x in sorted({r['C'] for r in specs}))} N/m; T = "
+                  f"{', '.join(f'{x:g}' for x in sorted({r['T'] for r in specs}))} s")
+            blocks += [("p", f"Study `{name}`: {st['choice']} ({on})."), ("table", head, rows)]
     if camp.grid:
         blocks += [("h2", "Grid convergence"), ("p", " ".join(grid_compare.__doc__.split())),
                    ("table", gh, grow)]

@@ -37,13 +37,14 @@ def test_default_reduced_damping_study_shares_its_default_level_with_the_main_ru
     assert len(c.runs) == len(c.groups["main"]) + len(other[0]["tags"])
 
 
-def test_full_has_ten_seeds_studies_sharing_the_default_level_grid_and_regime():
+def test_full_has_ten_seeds_studies_sharing_their_default_level_grid_and_regime():
     c = camp("full.yaml")
     assert len({c.runs[t]["seed"] for t in c.groups["main"]}) >= 10
     for name, st in c.studies.items():
         base = [lv for lv in st["levels"] if lv["default"]]
         assert len(base) == 1, name                      # one level is the default configuration ...
-        assert set(base[0]["tags"]) <= set(c.groups["main"]), name   # ... and reuses the main runs
+        shared = set(c.groups["main"]) | set(c.regime["tags"])
+        assert set(base[0]["tags"]) <= shared, name   # ... and reuses runs of the main ensemble or the regime map
         others = [lv for lv in st["levels"] if not lv["default"]]
         assert others and all(c.runs[lv["tags"][0]]["sets"] for lv in others), name
     assert {"damping", "radius_factor", "wall_bonds", "bond_gap", "de_safety"} <= set(c.studies)

@@ -20,13 +20,15 @@ variants:
   gap_paper: ["dem.bond_gap=\"paper\""]
   safety0.4: ["dem.safety=0.4"]
   h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
-# The studies run on the first four seeds at the lowest and highest cohesion (their default level shares
-# those seeds' main runs): 8 paired runs per level.
+# The studies run on the first four seeds at the lowest and highest cohesion over 40 s, as the default
+# mode (their default level shares those seeds' runs of the regime map at the paper's dP): 8 paired runs
+# per level.
 studies:
   damping:
     choice: "Cundall local damping in the flow (dem.local_damping)"
     seeds: [2011, 2012, 2013, 2014]
     cohesions: [0.25, 2.53]
+    T: 40.0
     levels:
       - {label: "0 (default: the authors' practice, damped settling, undamped flow)", variant: base}
       - {label: "0.2 (YADE's default, also in the flow)", variant: damping0.2}
@@ -34,6 +36,7 @@ studies:
     choice: "hydrodynamic radius factor (coupling.radius_factor)"
     seeds: [2011, 2012, 2013, 2014]
     cohesions: [0.25, 2.53]
+    T: 40.0
     levels:
       - {label: "0.6", variant: rf0.6}
       - {label: "0.7 (default)", variant: base}
@@ -43,6 +46,7 @@ studies:
     choice: "bonds between the sample and the walls (dem.bond_walls)"
     seeds: [2011, 2012, 2013, 2014]
     cohesions: [0.25, 2.53]
+    T: 40.0
     levels:
       - {label: "bonded to the walls (default)", variant: base}
       - {label: "no wall bonds", variant: nowallbonds}
@@ -50,6 +54,7 @@ studies:
     choice: "bond gap rule (dem.bond_gap)"
     seeds: [2011, 2012, 2013, 2014]
     cohesions: [0.25, 2.53]
+    T: 40.0
     levels:
       - {label: "stress_free (default)", variant: base}
       - {label: "paper", variant: gap_paper}
@@ -57,6 +62,7 @@ studies:
     choice: "DE step safety factor (dem.safety)"
     seeds: [2011, 2012, 2013, 2014]
     cohesions: [0.25, 2.53]
+    T: 40.0
     levels:
       - {label: "0.8 (default)", variant: base}
       - {label: "0.4", variant: safety0.4}

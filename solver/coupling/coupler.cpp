@@ -1,5 +1,7 @@
 #include "coupling/coupler.hpp"
 
+#include "dem/divergence.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -136,8 +138,18 @@ void Coupler::hand_over_forces() {
   pfy_ = sfy_;
   ptq_ = stq_;
   have_previous_ = true;
-  for (std::size_t d = 0; d < n; ++d)
-    if (engine_.motion(d) == dem::Motion::free) engine_.set_external_force(d, afx_[d], afy_[d], atq_[d]);
+  for (std::size_t d = 0; d < n; ++d) {
+    if (engine_.motion(d) != dem::Motion::free) continue;
+    // A non-finite load means the fluid around the disk diverged before the lattice's own check saw
+    // it: the run diverged there (not bad input).
+    if (!std::isfinite(afx_[d]) || !std::isfinite(afy_[d]) || !std::isfinite(atq_[d]))
+      throw dem::DivergenceError("the hydrodynamic load on disk " + std::to_string(d) +
+                                     " is not finite: the fluid around it diverged",
+                                 engine_.step_count(), dem::DivergenceError::Where::particle, std::int64_t(d), -1,
+                                 "hydrodynamic force", std::isfinite(afx_[d]) ? afy_[d] : afx_[d],
+                                 "disk " + std::to_string(d));
+    engine_.set_external_force(d, afx_[d], afy_[d], atq_[d]);
+  }
   const double s = seconds_since(t0);
   timers_.hand_over_s += s;
   timers_.forces_s += s;

@@ -101,6 +101,11 @@ def flux_deviation(f):
     return float(np.max(np.abs(flux - flux.mean())) / flux.mean()), flux
 
 
+def two_step_mean(run):
+    """The fields averaged over the two steps after the stop (fields_mean.csv, output.mean_last = 2)."""
+    return runner.Fields.from_csv(run.out / "fields_mean.csv", run.lattice["nx"], run.lattice["ny"])
+
+
 def measure_pressure(run, dp, rho0, nu, height):
     f, h, nx = run.fields, run.lattice["h"], run.lattice["nx"]
     leff = (nx - 1) * h
@@ -125,7 +130,7 @@ def measure_velocity(run, u_peak, height):
             "flux_dev": flux_deviation(f)[0],
             # the same over the two-step mean after the stop (output.mean_last = 2): the period-2 mode,
             # which the impulsive inlet start excites and the final fields keep, averages out
-            "flux_dev_mean2": flux_deviation(runner.Fields.from_csv(run.out / "fields_mean.csv", nx, f.ux.shape[0]))[0],
+            "flux_dev_mean2": flux_deviation(two_step_mean(run))[0],
             "period2_amplitude": run.summary["steady_check"]["period2_amplitude"],
             "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged"))}
 
@@ -217,7 +222,7 @@ def body(case):
     for lab, r in (("(a)", rp), ("(b)", rv)):
         _, flux = flux_deviation(r.fields)
         fl.append({"label": f"{lab} N = {ns[k]}", "x": r.fields.x[0] / lx, "y": flux / flux.mean() - 1.0})
-    _, flux = flux_deviation(runner.Fields.from_csv(rv.out / "fields_mean.csv", nx_v, rv.fields.ux.shape[0]))
+    _, flux = flux_deviation(two_step_mean(rv))
     fl.append({"label": f"(b) N = {ns[k]}, two-step mean after the stop", "x": rv.fields.x[0] / lx,
                "y": flux / flux.mean() - 1.0})
     case.add_figure("flux.png", figures.residual_figure(

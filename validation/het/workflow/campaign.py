@@ -249,7 +249,8 @@ def _steps_run(summary: dict) -> float | None:
     """LB steps a finished run made: summary.json's count, or the step a diverged run stopped at."""
     if summary.get("steps"):
         return float(summary["steps"])
-    step = (summary.get("failure") or {}).get("step") if isinstance(summary.get("failure"), dict) else None
+    failure = summary.get("failure")
+    step = failure.get("step") if isinstance(failure, dict) else None
     return float(step) if step else None
 
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -142,12 +143,17 @@ void Coupler::hand_over_forces() {
     if (engine_.motion(d) != dem::Motion::free) continue;
     // A non-finite load means the fluid around the disk diverged before the lattice's own check saw
     // it: the run diverged there (not bad input).
-    if (!std::isfinite(afx_[d]) || !std::isfinite(afy_[d]) || !std::isfinite(atq_[d]))
-      throw dem::DivergenceError("the hydrodynamic load on disk " + std::to_string(d) +
-                                     " is not finite: the fluid around it diverged",
-                                 engine_.step_count(), dem::DivergenceError::Where::particle, std::int64_t(d), -1,
-                                 "hydrodynamic force", std::isfinite(afx_[d]) ? afy_[d] : afx_[d],
-                                 "disk " + std::to_string(d));
+    if (!std::isfinite(afx_[d]) || !std::isfinite(afy_[d]) || !std::isfinite(atq_[d])) {
+      const bool fx_bad = !std::isfinite(afx_[d]), fy_bad = !std::isfinite(afy_[d]);
+      const char* what = fx_bad ? "hydrodynamic force x [N]" : fy_bad ? "hydrodynamic force y [N]" : "hydrodynamic torque [N m]";
+      const double value = fx_bad ? afx_[d] : fy_bad ? afy_[d] : atq_[d];
+      const double x = engine_.x()[d], y = engine_.y()[d];
+      std::ostringstream where;
+      where << "disk " << d << " at (" << x << ", " << y << ") m";
+      throw dem::DivergenceError("the hydrodynamic load on " + where.str() + " is not finite: the fluid around it diverged",
+                                 engine_.step_count(), dem::DivergenceError::Where::particle, std::int64_t(d), -1, what,
+                                 value, where.str(), x, y);
+    }
     engine_.set_external_force(d, afx_[d], afy_[d], atq_[d]);
   }
   const double s = seconds_since(t0);

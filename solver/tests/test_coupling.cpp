@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "coupling/coupler.hpp"
+#include "dem/divergence.hpp"
 #include "fluid_fixtures.hpp"
 #include "lb/equilibrium.hpp"
 
@@ -367,6 +369,37 @@ TEST(Coupling, TimersCountEveryPart) {
   EXPECT_EQ(t.steps, 20);
   EXPECT_EQ(t.dem_steps, 60);
   for (double v : {t.map_s, t.collide_stream_s, t.forces_s, t.dem_s}) EXPECT_GT(v, 0.0);
+}
+
+// Fluid that turned non-finite next to a free disk (before any lattice check saw it) is a
+// divergence of the run at that disk, not bad input: the DE's "external force must be finite"
+// must never be what a diverging run reports.
+TEST(Coupling, NonFiniteFluidLoadOnAFreeDiskIsADivergenceAtThatDisk) {
+  const units::UnitConverter uc(1e-3, 1e-6, 0.8, 1000.0);
+  lb::Fluid fluid(40, 30, lb::make_bgk_sweep(0.8), test::boundaries(std::make_unique<lb::PeriodicBoundary>(true, true)));
+  fluid.init_equilibrium([](int i, int j, double& r, double& ux, double& uy) {
+    r = (i == 20 && j == 14) ? std::numeric_limits<double>::quiet_NaN() : 1.0;  // an FB node of the disk
+    ux = 0.0, uy = 0.0;
+  });
+  dem::Engine engine(material());
+  dem::DiskSpec a;
+  a.x = 15e-3, a.y = 15e-3, a.radius = 5e-3, a.density = 2650;
+  engine.add_disk(a);
+  coupling::CouplingOptions opt;
+  opt.force_dt = true;  // a single disk: no contact bounds the DE step
+  coupling::Coupler c(fluid, engine, uc, opt);
+  try {
+    c.step();
+    FAIL() << "a non-finite load was handed to the DEM";
+  } catch (const dem::DivergenceError& e) {
+    EXPECT_EQ(e.where(), dem::DivergenceError::Where::particle);
+    EXPECT_EQ(e.index(), 0);
+    EXPECT_FALSE(std::isfinite(e.value()));
+    EXPECT_NE(e.quantity().find("hydrodynamic"), std::string::npos) << e.quantity();
+    EXPECT_DOUBLE_EQ(e.x(), 15e-3);
+    EXPECT_DOUBLE_EQ(e.y(), 15e-3);
+    EXPECT_NE(std::string(e.what()).find("disk 0 at (0.015, 0.015) m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Coupling, SolidMapCoversExactlyTheNodesInsideTheDisk) {

@@ -135,6 +135,31 @@ class Campaign:
         ms = float(self.cfg.get("ms_per_step", 4.0)) * (H_DEFAULT / self.h_of(tag)) ** 2
         return int(math.ceil(3.0 * self.lb_steps(tag) * ms / 1000.0 / 60.0)) + 10
 
+    def planned_cost(self, tag: str) -> float:
+        """LB steps x lattice nodes of a run to its T, in steps of the default lattice."""
+        return self.lb_steps(tag) * (H_DEFAULT / self.h_of(tag)) ** 2
+
+    def expected_cost(self, tag: str) -> float:
+        """The scheduling prior of a run's cost (its order only, never its result): the planned cost,
+        halved for a run expected to end early because its sample empties: a `base` run below the
+        campaign's highest cohesion at no less than the main dP (cohesion delays erosion, paper
+        section 3; a lower pressure drop loads the grains less). A study variant's effect on the
+        duration is not known beforehand: it counts as a run to its T."""
+        spec = self.runs[tag]
+        top = max(float(s["C"]) for s in self.runs.values())
+        early = spec["variant"] == "base" and spec["C"] < top and spec["dP"] >= float(self.cfg["dP"])
+        return self.planned_cost(tag) * (0.5 if early else 1.0)
+
+    def first_tags(self) -> list[str]:
+        """The runs to start first (longest processing time first, in two tiers: no core idles at the
+        end of the campaign while a long run started last finishes): those expected to cost more
+        than the median run."""
+        costs = sorted(self.expected_cost(t) for t in self.runs)
+        if not costs:
+            return []
+        median = 0.5 * (costs[(len(costs) - 1) // 2] + costs[len(costs) // 2])
+        return sorted(t for t in self.runs if self.expected_cost(t) > median)
+
     def h_of(self, tag: str) -> float:
         for s in self.runs[tag]["sets"]:
             if s.startswith("domain.h="):

@@ -1,5 +1,6 @@
 """The campaign's runs from its configurations (workflow/campaign.py), and the regime map's collapse
 score (ensemble_report.py), without the solver."""
+import subprocess
 import sys
 from pathlib import Path
 
@@ -52,6 +53,43 @@ def test_full_has_ten_seeds_studies_sharing_their_default_level_grid_and_regime(
     assert c.grid and c.h_of(c.grid["levels"][-1]["tags"][0]) < c.h_of(c.grid["levels"][0]["tags"][0])
     assert len(c.regime["dP"]) >= 4 and min(c.regime["dP"]) >= 0.1 and max(c.regime["dP"]) <= 0.8
     assert len(set(c.runs)) == len(c.runs)
+
+
+def test_runs_expected_to_last_longest_start_first():
+    """Longest processing time first: the highest cohesion's runs and the study variants (expected to
+    run to T) before the runs expected to empty early; an ensemble of equal runs has no first tier."""
+    c = camp("default.yaml")
+    first = set(c.first_tags())
+    top = max(r["C"] for r in c.runs.values())
+    expected = {t for t, r in c.runs.items() if r["variant"] != "base" or r["C"] == top}
+    assert first == expected and 0 < len(first) < len(c.runs)
+    assert min(c.expected_cost(t) for t in first) > max(c.expected_cost(t) for t in set(c.runs) - first)
+    full = camp("full.yaml")  # a finer grid costs (h0/h)^4: steps and nodes
+    fine = full.grid["levels"][-1]["tags"][0]
+    assert full.planned_cost(fine) > full.planned_cost(full.grid["levels"][0]["tags"][0]) and fine in full.first_tags()
+    cfg = campaign.load_config([WF / "config" / "default.yaml"])
+    cfg.update(cohesions=[1.01], studies=None)
+    assert campaign.Campaign(cfg).first_tags() == []
+
+
+def test_snakemake_schedules_the_first_runs_with_priority(tmp_path):
+    """The Snakefile runs Campaign.first_tags through rule run_first (priority 1), the rest through
+    rule run, and every sample before them (priority 2): a dry run of the default campaign."""
+    r = subprocess.run(["/usr/bin/python3", "-m", "snakemake", "-s", str(WF / "Snakefile"), "--directory",
+                        str(tmp_path), "--configfile", str(WF / "config" / "default.yaml"), "--config",
+                        "lbde=/bin/true", f"reports={tmp_path / 'rep'}", "-n", "--cores", "2"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    jobs = {}
+    for block in r.stdout.split("\nrule ")[1:]:
+        name = block.split(":", 1)[0]
+        tag = next((ln.split("tag=", 1)[1].strip() for ln in block.splitlines() if "wildcards: tag=" in ln), None)
+        prio = next((ln.split(":", 1)[1].strip() for ln in block.splitlines() if ln.strip().startswith("priority:")), "0")
+        jobs.setdefault(name, []).append((tag, prio))
+    c = camp("default.yaml")
+    assert sorted(t for t, _ in jobs["run_first"]) == c.first_tags() and {p for _, p in jobs["run_first"]} == {"1"}
+    assert sorted(t for t, _ in jobs["run"]) == sorted(set(c.runs) - set(c.first_tags()))
+    assert {p for _, p in jobs["sample"]} == {"2"}
 
 
 def test_unknown_variant_is_refused_and_text_values_are_read():

@@ -465,7 +465,8 @@ def case_modules(verification_root) -> dict:
         spec = importlib.util.spec_from_file_location(f"_case_{p.parent.name}", p)
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
-        out[getattr(mod, "CASE", p.parent.name)] = (p, getattr(mod, "BASELINE", None))
+        case = getattr(mod, "CASE", p.parent.name)  # a harness.case.Case, or a case's name
+        out[getattr(case, "name", case)] = (p, getattr(mod, "BASELINE", None) or getattr(case, "baseline", None))
     return out
 
 
@@ -479,9 +480,14 @@ def main(argv=None) -> int:
     ap.add_argument("--reports", required=True, help="reports root holding <kind>/<case>/result.json")
     ap.add_argument("--section", help="baseline section to write/compare (default: the result's mode)")
     ap.add_argument("cases", nargs="*", help="case names (default: every case with a report)")
-    args = ap.parse_args(argv)
+    args = ap.parse_intermixed_args(argv)  # `update --reports DIR CASE...` as well as `--reports DIR update CASE...`
     cases = case_modules(Path(__file__).resolve().parents[1])
     status = 0
+    unknown = [c for c in args.cases if c not in cases]
+    if unknown:
+        print(f"baseline.py: no verification case named {', '.join(unknown)} (cases: {', '.join(sorted(cases))})")
+        return 2
+    seen = set()
     for res_path in sorted(Path(args.reports).glob("*/*/result.json")):
         result = json.loads(res_path.read_text())
         name = result.get("case")
@@ -491,6 +497,7 @@ def main(argv=None) -> int:
         if policy is None:
             print(f"[{name}] no baseline policy: skipped")
             continue
+        seen.add(name)
         section = args.section or result["mode"]
         figs = figures_from_result(result, policy)
         if args.action == "update":
@@ -505,6 +512,10 @@ def main(argv=None) -> int:
             for line in lines(cmp):
                 print(f"[{name}] {line}")
             status |= 1 if cmp["regressions"] else 0
+    missing = [c for c in args.cases if c not in seen]
+    if missing or not seen:
+        print(f"baseline.py: no report under {args.reports} for {', '.join(missing) or 'any verification case'}")
+        return 2
     return status
 
 

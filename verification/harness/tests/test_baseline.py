@@ -318,3 +318,17 @@ def test_benchmark_trend_is_same_run_ratios_and_never_gates(tmp_path):
     figs[1]["value"] = 1.0                                   # 40 % slower scaling: a trend, not a failure
     cmp = bl.compare(figs, path, "full", gating=pol.gating)
     assert cmp["counts"]["worse"] == 1 and cmp["regressions"] == 0
+
+
+def test_baseline_tool_knows_every_case_and_refuses_what_it_cannot_do(tmp_path):
+    """`baseline.py update|check` (from written reports, no solver run) knows every verification case
+    by its name, with its policy; an unknown case or a case without a report is an error, not a
+    silent no-op."""
+    root = Path(bl.__file__).resolve().parents[1]
+    cases = bl.case_modules(root)
+    assert {"disk_torque", "zouhe_channel", "poiseuille"} <= set(cases)
+    assert all(isinstance(name, str) for name in cases)
+    assert cases["disk_torque"][1] is not None and cases["disk_torque"][1].path.name == "baseline.json"
+    assert bl.main(["--reports", str(tmp_path), "check", "no_such_case"]) == 2
+    assert bl.main(["--reports", str(tmp_path), "check", "poiseuille"]) == 2  # no report written
+    assert bl.main(["check", "--reports", str(tmp_path), "poiseuille"]) == 2  # the README's order of arguments

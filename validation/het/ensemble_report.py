@@ -507,6 +507,11 @@ def build(work: Path, cfg: dict):
                      f"{COLLAPSE_BINS} quantile bins of log10(loading) explain (1: one curve holds every "
                      "cohesion). The regime map (full mode) asks the same over dP x cohesion."),
                ("table", ["candidate loading", "points", "collapse score"], collapse_rows(main_recs))]
+    if not camp.studies:
+        blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
+                   ("p", "The studies (damping in the flow, hydrodynamic radius factor, bonds to the walls, bond "
+                         "gap rule, DE step safety) run in the full mode only (ci/report --full); not run in this "
+                         "mode.")]
     if camp.studies:
         blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
                    ("p", "Each study varies one choice on its seeds x cohesions; every other setting is the "

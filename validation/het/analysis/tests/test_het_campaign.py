@@ -26,16 +26,16 @@ def test_default_is_paired_seeds_by_cohesions_at_the_papers_dp():
                                                    for C in {r["C"] for r in main}}
 
 
-def test_default_reduced_damping_study_shares_its_default_level_with_the_main_runs():
+def test_default_is_the_main_ensemble_alone_and_full_has_the_damping_study():
+    """The default mode (ci/report, 12-minute budget) runs the main ensemble only; the damping study,
+    the one choice the verdict hinges on most, is in the full mode with its default level shared."""
     c = camp("default.yaml")
-    st = c.studies["damping"]
-    base = next(lv for lv in st["levels"] if lv["default"])
-    other = [lv for lv in st["levels"] if not lv["default"]]
-    assert set(base["tags"]) <= set(c.groups["main"])  # paired with the main ensemble, no extra run
-    assert len(other) == 1 and all(c.runs[t]["sets"] == ["dem.local_damping=0.2"] for t in other[0]["tags"])
-    assert {(c.runs[t]["seed"], c.runs[t]["C"]) for t in other[0]["tags"]} == {(s, C) for s in (2011, 2012)
-                                                                              for C in (0.25, 2.53)}
-    assert len(c.runs) == len(c.groups["main"]) + len(other[0]["tags"])
+    assert not c.studies and not c.grid and not c.regime
+    assert set(c.runs) == set(c.groups["main"])
+    full = camp("full.yaml")
+    levels = full.studies["damping"]["levels"]
+    assert any(lv["default"] for lv in levels)
+    assert {tuple(full.runs[lv["tags"][0]]["sets"]) for lv in levels if not lv["default"]} == {("dem.local_damping=0.2",)}
 
 
 def test_full_has_ten_seeds_studies_sharing_their_default_level_grid_and_regime():

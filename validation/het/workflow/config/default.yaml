@@ -13,16 +13,7 @@ ms_per_step: 4.0                        # cost estimate of one LB step (ETA befo
 bootstrap: {resamples: 4000, seed: 20110, level: 0.95}
 variants:
   base: []
-  damping0.2: ["dem.local_damping=0.2"]         # Cundall damping 0.2 also during the flow (YADE's default)
-# One study in a reduced form (the choice the verdict hinges on most): the damping in the flow on the
-# first two seeds at the lowest and highest cohesion, paired with the main runs (four runs more). The
-# other studies, the grid convergence and the regime map are in full.yaml (beyond the 12-minute
-# budget on two cores).
-studies:
-  damping:
-    choice: "Cundall local damping in the flow (dem.local_damping); reduced: seeds 2011, 2012 at C/d = 0.25 and 2.53 N/m"
-    seeds: [2011, 2012]
-    cohesions: [0.25, 2.53]
-    levels:
-      - {label: "0 (default: the authors' practice, damped settling, undamped flow)", variant: base}
-      - {label: "0.2 (YADE's default, also in the flow)", variant: damping0.2}
+# The studies of the choices the paper leaves open, the grid convergence and the regime map are in
+# full.yaml (ci/report --full): even one study in a reduced form does not fit this mode's 12-minute
+# budget on two cores when the machine is slow.
+studies: {}

@@ -1,10 +1,10 @@
 #include "coupling/coupler.hpp"
 
 #include "dem/divergence.hpp"
+#include "dem/format.hpp"
 
 #include <chrono>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -145,14 +145,14 @@ void Coupler::hand_over_forces() {
     // it: the run diverged there (not bad input).
     if (!std::isfinite(afx_[d]) || !std::isfinite(afy_[d]) || !std::isfinite(atq_[d])) {
       const bool fx_bad = !std::isfinite(afx_[d]), fy_bad = !std::isfinite(afy_[d]);
-      const char* what = fx_bad ? "hydrodynamic force x [N]" : fy_bad ? "hydrodynamic force y [N]" : "hydrodynamic torque [N m]";
+      const std::string what = fx_bad ? "hydrodynamic force x [N]" : fy_bad ? "hydrodynamic force y [N]"
+                                                                     : "hydrodynamic torque [N m]";
       const double value = fx_bad ? afx_[d] : fy_bad ? afy_[d] : atq_[d];
       const double x = engine_.x()[d], y = engine_.y()[d];
-      std::ostringstream where;
-      where << "disk " << d << " at (" << x << ", " << y << ") m";
-      throw dem::DivergenceError("the hydrodynamic load on " + where.str() + " is not finite: the fluid around it diverged",
+      const std::string where = "disk " + std::to_string(d) + " at (" + dem::format_g6(x) + ", " + dem::format_g6(y) + ") m";
+      throw dem::DivergenceError(what + " = " + dem::format_g6(value) + ": the fluid around the disk diverged",
                                  engine_.step_count(), dem::DivergenceError::Where::particle, std::int64_t(d), -1, what,
-                                 value, where.str(), x, y);
+                                 value, where, x, y);
     }
     engine_.set_external_force(d, afx_[d], afy_[d], atq_[d]);
   }

@@ -16,6 +16,7 @@ Diverged::Diverged(long long s, std::string w, std::string q, std::string sug)
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr const char* kFluidRemedy = "lower the Mach number (velocities, forcing, pressure drop) or raise lambda";
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -41,8 +42,7 @@ void check_state(const Model& model) {
     what << "runaway state (lattice density " << m.rho << ", |u|/C = " << u << ")";
   else
     what << "non-finite density or velocity";
-  Diverged d(model.steps(), where.str(), what.str(),
-             "lower the Mach number (velocities, forcing, pressure drop) or raise lambda");
+  Diverged d(model.steps(), where.str(), what.str(), kFluidRemedy);
   d.kind = "node";
   d.index = (long long)j * lat.nx() + i;
   d.value = finite ? u : NAN;
@@ -224,8 +224,11 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       model.step();
     } catch (const dem::DivergenceError& e) {
       static const char* kinds[] = {"particle", "contact", "wall_contact", "system"};
-      Diverged d(e.step(), "discrete elements: " + e.object(), e.what(),
-                 "lower the DE step (coupling.substeps up, or dem.dt down) or the loading");
+      // A non-finite hydrodynamic load (Coupler::hand_over_forces) is the fluid diverging around a
+      // disk in the LB step being taken, before the lattice scan saw it: the fluid's step and remedy.
+      const bool fluid = e.quantity().rfind("hydrodynamic", 0) == 0;
+      Diverged d(fluid ? model.steps() + 1 : e.step(), (fluid ? "fluid around " : "discrete elements: ") + e.object(),
+                 e.what(), fluid ? kFluidRemedy : "lower the DE step (coupling.substeps up, or dem.dt down) or the loading");
       d.kind = kinds[static_cast<int>(e.where())];
       d.index = e.index();
       d.other = e.other();

@@ -398,7 +398,8 @@ TEST(Coupling, NonFiniteFluidLoadOnAFreeDiskIsADivergenceAtThatDisk) {
     EXPECT_NE(e.quantity().find("hydrodynamic"), std::string::npos) << e.quantity();
     EXPECT_DOUBLE_EQ(e.x(), 15e-3);
     EXPECT_DOUBLE_EQ(e.y(), 15e-3);
-    EXPECT_NE(std::string(e.what()).find("disk 0 at (0.015, 0.015) m"), std::string::npos) << e.what();
+    EXPECT_EQ(e.object(), "disk 0 at (0.015, 0.015) m");
+    EXPECT_NE(std::string(e.what()).find("hydrodynamic force x [N] = "), std::string::npos) << e.what();
   }
 }
 

@@ -509,10 +509,9 @@ def build(work: Path, cfg: dict):
                ("table", ["candidate loading", "points", "collapse score"], collapse_rows(main_recs))]
     if not camp.studies:
         blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
-                   ("p", "The studies (damping in the flow, hydrodynamic radius factor, bonds to the walls, bond "
-                         "gap rule, DE step safety) run in the full mode only (ci/report --full); not run in this "
-                         "mode.")]
-    if camp.studies:
+                   ("p", "The studies of the choices the paper leaves open (workflow/config/full.yaml) run in the "
+                         "full mode only (ci/report --full); not run in this mode.")]
+    else:
         blocks += [("h2", "Studies: the choices the paper leaves open, one at a time"),
                    ("p", "Each study varies one choice on its seeds x cohesions; every other setting is the "
                          "default configuration (scene.toml). Each cell: the verdict of the finding and its "

@@ -493,11 +493,11 @@ def main(argv=None) -> int:
         name = result.get("case")
         if name not in cases or (args.cases and name not in args.cases):
             continue
+        seen.add(name)
         _, policy = cases[name]
         if policy is None:
             print(f"[{name}] no baseline policy: skipped")
             continue
-        seen.add(name)
         section = args.section or result["mode"]
         figs = figures_from_result(result, policy)
         if args.action == "update":

@@ -283,8 +283,8 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     """One line: runs done / total, running, and the ETA: the LB steps left at the measured cost per
     step (finished runs of this campaign, else the running ones, else the configured estimate). A
     run may end before its T (no free grain left, or diverged): the runs not yet started are expected
-    to run the share of their planned steps that the finished runs ran; the line also gives the
-    bound with every run to its T."""
+    to run the share of their planned steps that the finished runs ran (pessimistic early on: the
+    runs expected to last longest start first); the line also gives the bound with every run to its T."""
     done = started = 0
     left_started, left_unstarted = 0.0, 0.0
     spent_steps, spent_wall = 0.0, 0.0

@@ -21,7 +21,7 @@ variants:
   safety0.4: ["dem.safety=0.4"]
   h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
 # The studies run on the first four seeds at the lowest and highest cohesion over 40 s, as the default
-# mode (their default level shares those seeds' runs of the regime map at the paper's dP): 8 paired runs
+# mode's ensemble (their default level shares those seeds' runs of the regime map at the paper's dP): 8 paired runs
 # per level.
 studies:
   damping:

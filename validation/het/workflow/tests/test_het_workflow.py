@@ -27,20 +27,23 @@ def _wrapper(tmp_path, name, sub):
 
 
 def test_cluster_path_through_the_slurm_profile(tmp_path):
-    """snakemake --profile profiles/slurm on a one-run smoke campaign: every job through `sbatch`."""
+    """snakemake --profile profiles/slurm on a two-run smoke campaign (one of them in the first tier,
+    rule run_first): every job through `sbatch`."""
     env = dict(os.environ, FAKE_SLURM_DIR=str(tmp_path / "slurm"), MPLBACKEND="Agg", CI="true",  # CI: 1 s polls
                HET_SBATCH=str(_wrapper(tmp_path, "sbatch", "sbatch")),
                HET_SACCT=str(_wrapper(tmp_path, "sacct", "sacct")))
-    over = ["seeds=[2011]", "cohesions=[0.25]", "studies=null", "grid=null", "regime=null"]
+    over = ["seeds=[2011]", "cohesions=[0.25, 2.53]", "studies=null", "grid=null", "regime=null"]
     cmd = [PY, "-m", "snakemake", "-s", str(WF / "Snakefile"), "--directory", str(tmp_path / "w"),
            "--configfile", str(WF / "config" / "smoke.yaml"), "--config", f"lbde={LBDE}",
            f"reports={tmp_path / 'rep'}", *over, "--profile", str(WF / "profiles" / "slurm"), "--jobs", "1"]
     r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     sub = (tmp_path / "slurm" / "submitted.log").read_text().splitlines()
-    # sample, run, analyse, report: each one sbatch job with a time limit and one CPU
-    assert len(sub) == 4, sub
+    # sample, two runs (the higher cohesion's through run_first), two analyses, report: each one
+    # sbatch job with a time limit and one CPU
+    assert len(sub) == 6, sub
     assert all("--time=" in ln and "--cpus-per-task=1" in ln for ln in sub)
+    assert sum("--job-name=het-run_first" in ln for ln in sub) == 1 and sum("--job-name=het-run " in ln for ln in sub) == 1, sub
     res = json.loads((tmp_path / "rep" / "validation" / "het" / "result.json").read_text())
     assert len(res["findings"]) == 6
     assert json.loads((tmp_path / "w" / "runs" / "s2011_C0.25_dP0.2_T0.01_base" / "het_meta.json")

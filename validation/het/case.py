@@ -77,7 +77,7 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
     camp = load_campaign(mode, extra, cores)
     cfg = camp.cfg
     cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra, JOBS_GIVEN)
-    steps = sum(camp.lb_steps(t) * (campaign.H_DEFAULT / camp.h_of(t)) ** 2 for t in camp.runs)
+    steps = sum(camp.planned_cost(t) for t in camp.runs)
     est = steps * float(cfg.get("ms_per_step", 4.0)) / 1000.0 / max(1, cores) / 60.0
     print(f"[het campaign] mode {mode}: {len(camp.runs)} runs on {cores} core(s), about {est:.0f} min at "
           f"{cfg.get('ms_per_step', 4.0)} ms per LB step; " + " ".join(cmd), flush=True)

@@ -132,8 +132,8 @@ class Campaign:
 
     def runtime_minutes(self, tag: str) -> int:
         """Wall-time request of one run on a cluster: the configured cost per LB step, x 3 margin."""
-        ms = float(self.cfg.get("ms_per_step", 4.0)) * (H_DEFAULT / self.h_of(tag)) ** 2
-        return int(math.ceil(3.0 * self.lb_steps(tag) * ms / 1000.0 / 60.0)) + 10
+        ms = float(self.cfg.get("ms_per_step", 4.0))  # per LB step of the default lattice
+        return int(math.ceil(3.0 * self.planned_cost(tag) * ms / 1000.0 / 60.0)) + 10
 
     def planned_cost(self, tag: str) -> float:
         """LB steps x lattice nodes of a run to its T, in steps of the default lattice."""
@@ -293,7 +293,7 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     for tag in camp.runs:
         out = work / "runs" / tag
         scale = (H_DEFAULT / camp.h_of(tag)) ** 2  # cost ~ nodes x steps
-        total = camp.lb_steps(tag) * scale
+        total = camp.planned_cost(tag)
         if (out / "het_meta.json").is_file():
             done += 1
             try:

@@ -1,6 +1,5 @@
 #include "coupling/coupler.hpp"
 
-#include "dem/divergence.hpp"
 #include "dem/format.hpp"
 
 #include <chrono>
@@ -150,9 +149,9 @@ void Coupler::hand_over_forces() {
       const double value = fx_bad ? afx_[d] : fy_bad ? afy_[d] : atq_[d];
       const double x = engine_.x()[d], y = engine_.y()[d];
       const std::string where = "disk " + std::to_string(d) + " at (" + dem::format_g6(x) + ", " + dem::format_g6(y) + ") m";
-      throw dem::DivergenceError(what + " = " + dem::format_g6(value) + ": the fluid around the disk diverged",
-                                 engine_.step_count(), dem::DivergenceError::Where::particle, std::int64_t(d), -1, what,
-                                 value, where, x, y);
+      throw FluidLoadDiverged(what + " = " + dem::format_g6(value) + ": the fluid around the disk diverged",
+                              engine_.step_count(), dem::DivergenceError::Where::particle, std::int64_t(d), -1, what,
+                              value, where, x, y);
     }
     engine_.set_external_force(d, afx_[d], afy_[d], atq_[d]);
   }

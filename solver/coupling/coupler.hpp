@@ -10,11 +10,20 @@
 #include "coupling/disk_geometry.hpp"
 #include "coupling/particle_boundary.hpp"
 #include "coupling/solid_map.hpp"
+#include "dem/divergence.hpp"
 #include "dem/engine.hpp"
 #include "lb/fluid.hpp"
 #include "units/unit_converter.hpp"
 
 namespace lbde::coupling {
+
+// The hydrodynamic load on a free disk is not finite: the fluid around it diverged in this LB step
+// before the lattice's own scan saw it (Coupler::hand_over_forces). A DivergenceError at the disk
+// (where = particle), of the fluid rather than of the DE.
+class FluidLoadDiverged : public dem::DivergenceError {
+ public:
+  using dem::DivergenceError::DivergenceError;
+};
 
 struct CouplingOptions {
   double radius_factor = 1.0;   // the fluid sees radius * factor (<= 1; fluid passes between touching disks)

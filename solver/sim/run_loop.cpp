@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "coupling/coupler.hpp"
 #include "units/lattice_limits.hpp"
 
 namespace lbde::sim {
@@ -224,9 +225,9 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       model.step();
     } catch (const dem::DivergenceError& e) {
       static const char* kinds[] = {"particle", "contact", "wall_contact", "system"};
-      // A non-finite hydrodynamic load (Coupler::hand_over_forces) is the fluid diverging around a
-      // disk in the LB step being taken, before the lattice scan saw it: the fluid's step and remedy.
-      const bool fluid = e.quantity().rfind("hydrodynamic", 0) == 0;
+      // A non-finite hydrodynamic load is the fluid diverging around a disk in the LB step being
+      // taken: the fluid's step and remedy.
+      const bool fluid = dynamic_cast<const coupling::FluidLoadDiverged*>(&e) != nullptr;
       Diverged d(fluid ? model.steps() + 1 : e.step(), (fluid ? "fluid around " : "discrete elements: ") + e.object(),
                  e.what(), fluid ? kFluidRemedy : "lower the DE step (coupling.substeps up, or dem.dt down) or the loading");
       d.kind = kinds[static_cast<int>(e.where())];

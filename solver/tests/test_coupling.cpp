@@ -391,7 +391,7 @@ TEST(Coupling, NonFiniteFluidLoadOnAFreeDiskIsADivergenceAtThatDisk) {
   try {
     c.step();
     FAIL() << "a non-finite load was handed to the DEM";
-  } catch (const dem::DivergenceError& e) {
+  } catch (const coupling::FluidLoadDiverged& e) {  // a dem::DivergenceError of the fluid
     EXPECT_EQ(e.where(), dem::DivergenceError::Where::particle);
     EXPECT_EQ(e.index(), 0);
     EXPECT_FALSE(std::isfinite(e.value()));

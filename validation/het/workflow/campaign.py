@@ -154,11 +154,12 @@ class Campaign:
         """The runs to start first (longest processing time first, in two tiers: no core idles at the
         end of the campaign while a long run started last finishes): those expected to cost more
         than the median run."""
-        costs = sorted(self.expected_cost(t) for t in self.runs)
-        if not costs:
+        cost = {t: self.expected_cost(t) for t in self.runs}
+        if not cost:
             return []
-        median = 0.5 * (costs[(len(costs) - 1) // 2] + costs[len(costs) // 2])
-        return sorted(t for t in self.runs if self.expected_cost(t) > median)
+        c = sorted(cost.values())
+        median = 0.5 * (c[(len(c) - 1) // 2] + c[len(c) // 2])
+        return sorted(t for t, v in cost.items() if v > median)
 
     def h_of(self, tag: str) -> float:
         for s in self.runs[tag]["sets"]:

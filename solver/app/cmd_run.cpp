@@ -116,14 +116,18 @@ int cmd_run(const CliArgs& args) {
   sim::ThreadGovernor governor(threads.threads);
   long long steps_with_fewer = 0;
   int applied = threads.threads;
-  opt.after_step = [&] {
+  const auto govern = [&] {
     const int n = governor.poll();
     if (n != applied) {
       sim::apply_threads({n, threads.source});
       if (model->engine()) model->engine()->set_num_threads(n);
       applied = n;
     }
-    if (n < threads.threads) ++steps_with_fewer;
+    return n;
+  };
+  govern();  // a first look before the first step: a busy machine is seen before any step is taken
+  opt.after_step = [&] {
+    if (govern() < threads.threads) ++steps_with_fewer;
   };
   const auto add_governor = [&](nlohmann::json& j) {
     j["threads_governor"] = {{"steps_with_fewer_threads", steps_with_fewer}, {"fewest_threads", governor.fewest()},

@@ -29,6 +29,7 @@ void apply_threads(const ThreadSetting& s) {
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 namespace lbde::sim {
 namespace {
@@ -61,31 +62,40 @@ int runnable_here() {  // this process's threads in state R (/proc/self/task/*/s
 
 }  // namespace
 
-ThreadGovernor::ThreadGovernor(int max_threads, double period)
-    : max_(std::max(1, max_threads)), current_(max_), fewest_(max_), period_(period) {
+ThreadGovernor::Probe ThreadGovernor::machine() {
+  Probe p;
+  p.now = now_s;
+  p.others = [] {
+    const int all = runnable_on_machine();
+    return all < 0 ? -1 : std::max(0, all - runnable_here());
+  };
   cpu_set_t set;
-  cpus_ = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : max_;
+  p.cpus = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : omp_get_num_procs();
+  return p;
 }
+
+ThreadGovernor::ThreadGovernor(int max_threads, double period, Probe probe)
+    : max_(std::max(1, max_threads)), current_(max_), fewest_(max_), period_(period), probe_(std::move(probe)) {}
 
 int ThreadGovernor::poll() {
   if (max_ < 2) return current_;
-  const double t = now_s();
+  const double t = probe_.now();
   if (t < next_) return current_;
-  next_ = t + period_;
-  const int all = runnable_on_machine();
-  if (all < 0) return current_;
-  const int others = std::max(0, all - runnable_here());
-  const int want = std::clamp(cpus_ - others, 1, max_);
-  if (want == current_) {
-    pending_ = -1;
-  } else if (want == pending_) {  // the second poll in a row that says so
-    if (want < current_) ++reductions_;
-    current_ = want;
-    fewest_ = std::min(fewest_, want);
-    pending_ = -1;
-  } else {
-    pending_ = want;
+  const int others = probe_.others();
+  if (others >= 0) {
+    const int want = std::clamp(probe_.cpus - others, 1, max_);
+    if (want == current_) {
+      pending_ = -1;
+    } else if (want == pending_) {  // the second poll in a row that says so
+      if (want < current_) ++reductions_;
+      current_ = want;
+      fewest_ = std::min(fewest_, want);
+      pending_ = -1;
+    } else {
+      pending_ = want;
+    }
   }
+  next_ = t + (pending_ >= 0 ? 0.1 * period_ : period_);
   return current_;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The one thread setting of a process: decided once, before anything is built, and bounding every
 // parallel region (the lattice sweep, the disk links and the DE engine's sessions).
+#include <functional>
 #include <string>
 
 namespace lbde::sim {
@@ -27,12 +28,23 @@ namespace lbde::sim {
 /// the scheduler has put aside loses a time slice each time. Every `period` seconds poll() counts
 /// the runnable threads of other processes (/proc/stat procs_running less this process's runnable
 /// threads) and returns the threads to use: the CPUs they leave free, between 1 and the setting.
-/// A change needs two polls in a row that agree. Results do not depend on it (the partitions of
-/// every parallel loop are fixed), only the speed.
+/// A change needs two polls in a row that agree; while one is pending the next poll comes after
+/// period / 10, so that a run started on a busy machine (or meeting a new neighbour) leaves the
+/// oversubscribed state within a few steps. Results do not depend on it (the partitions of every
+/// parallel loop are fixed), only the speed.
 class ThreadGovernor {
  public:
-  explicit ThreadGovernor(int max_threads, double period = 0.1);
-  /// The threads for the next steps; cheap except every `period` seconds (two small /proc reads).
+  /// What the governor looks at: a clock in seconds, the runnable threads of other processes
+  /// (negative: unknown) and the CPUs this process may use. The default is the machine's.
+  struct Probe {
+    std::function<double()> now;
+    std::function<int()> others;
+    int cpus = 1;
+  };
+  static Probe machine();
+
+  explicit ThreadGovernor(int max_threads, double period = 0.1, Probe probe = machine());
+  /// The threads for the next steps; cheap except when a poll is due (two small /proc reads).
   int poll();
   int current() const { return current_; }
   long long reductions() const { return reductions_; }  // times the count went below the setting
@@ -42,8 +54,8 @@ class ThreadGovernor {
   int max_, current_, pending_ = -1, fewest_;
   long long reductions_ = 0;
   double period_;
-  double next_ = 0;  // steady-clock seconds of the next look
-  int cpus_;
+  double next_ = -1e300;  // clock seconds of the next look (the first poll looks)
+  Probe probe_;
 };
 
 }  // namespace lbde::sim

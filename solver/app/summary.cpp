@@ -71,7 +71,9 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
                      {"radius_factor", c->options().radius_factor}, {"thickness", c->options().thickness},
                      {"nodes_covered", L.nodes_covered}, {"nodes_uncovered", L.nodes_uncovered},
                      {"mass_covered", uc.mass_per_depth_to_si(L.covered)},
-                     {"mass_uncovered", uc.mass_per_depth_to_si(L.uncovered)}};
+                     {"mass_uncovered", uc.mass_per_depth_to_si(L.uncovered)},
+                     // boundary links between fluid and disk nodes at the end of the run (ParticleBoundary)
+                     {"links", c->particle_boundary().link_count()}};
     // Wall-clock seconds of each part of the coupled steps of this process (Coupler::timers()).
     const auto& t = c->timers();
     // The phases of Coupler::step (the benchmark's step split): map, fluid step (collide-stream

@@ -135,6 +135,10 @@ def figures_of(s: dict) -> dict:
         parts = s["step_parts_s"]
         disks = s["dem"]["particles"]
         f["DE disk-steps/s"] = disks * parts["dem_steps"] / parts["dem"] if parts["dem"] > 0 else float("nan")
+        links = s.get("coupling", {}).get("links", 0)
+        if links:  # the disk links' cost per link (links at the end of the run: few change in these runs)
+            f["links"] = links
+            f["ns per link"] = ms["links"] * 1e6 / links
     return f
 
 

@@ -125,9 +125,10 @@ int cmd_run(const CliArgs& args) {
     }
     return n;
   };
-  govern();  // a first look before the first step: a busy machine is seen before any step is taken
+  govern();  // a first look before the first step: a busy machine is seen, the change confirmed period / 10 later
   opt.after_step = [&] {
-    if (govern() < threads.threads) ++steps_with_fewer;
+    if (applied < threads.threads) ++steps_with_fewer;  // the step just taken
+    govern();
   };
   const auto add_governor = [&](nlohmann::json& j) {
     j["threads_governor"] = {{"steps_with_fewer_threads", steps_with_fewer}, {"fewest_threads", governor.fewest()},

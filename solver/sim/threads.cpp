@@ -75,13 +75,21 @@ ThreadGovernor::Probe ThreadGovernor::machine() {
 }
 
 ThreadGovernor::ThreadGovernor(int max_threads, double period, Probe probe)
-    : max_(std::max(1, max_threads)), current_(max_), fewest_(max_), period_(period), probe_(std::move(probe)) {}
+    : max_(std::max(1, max_threads)), current_(max_), fewest_(max_), period_(period), probe_(std::move(probe)) {
+  if (!probe_.now || !probe_.others || probe_.cpus <= 0) {
+    Probe m = machine();
+    if (!probe_.now) probe_.now = std::move(m.now);
+    if (!probe_.others) probe_.others = std::move(m.others);
+    if (probe_.cpus <= 0) probe_.cpus = m.cpus;
+  }
+}
 
 int ThreadGovernor::poll() {
   if (max_ < 2) return current_;
   const double t = probe_.now();
   if (t < next_) return current_;
   const int others = probe_.others();
+  const bool was_pending = pending_ >= 0;
   if (others >= 0) {
     const int want = std::clamp(probe_.cpus - others, 1, max_);
     if (want == current_) {
@@ -95,7 +103,7 @@ int ThreadGovernor::poll() {
       pending_ = want;
     }
   }
-  next_ = t + (pending_ >= 0 ? 0.1 * period_ : period_);
+  next_ = t + (pending_ >= 0 && !was_pending ? 0.1 * period_ : period_);  // a new change: look again soon
   return current_;
 }
 

@@ -28,23 +28,25 @@ namespace lbde::sim {
 /// the scheduler has put aside loses a time slice each time. Every `period` seconds poll() counts
 /// the runnable threads of other processes (/proc/stat procs_running less this process's runnable
 /// threads) and returns the threads to use: the CPUs they leave free, between 1 and the setting.
-/// A change needs two polls in a row that agree; while one is pending the next poll comes after
-/// period / 10, so that a run started on a busy machine (or meeting a new neighbour) leaves the
-/// oversubscribed state within a few steps. Results do not depend on it (the partitions of every
-/// parallel loop are fixed), only the speed.
+/// A change needs two polls in a row that agree; when a poll first sees a change, the next one
+/// comes after period / 10 (once per change), so that a run started on a busy machine (or meeting a
+/// new neighbour) leaves the oversubscribed state within a few steps. Results do not depend on it
+/// (the partitions of every parallel loop are fixed), only the speed.
 class ThreadGovernor {
  public:
   /// What the governor looks at: a clock in seconds, the runnable threads of other processes
-  /// (negative: unknown) and the CPUs this process may use. The default is the machine's.
+  /// (negative: unknown) and the CPUs this process may use. The default is the machine's; a member
+  /// left empty (cpus <= 0) is the machine's too.
   struct Probe {
     std::function<double()> now;
     std::function<int()> others;
-    int cpus = 1;
+    int cpus = 0;
   };
   static Probe machine();
 
   explicit ThreadGovernor(int max_threads, double period = 0.1, Probe probe = machine());
-  /// The threads for the next steps; cheap except when a poll is due (two small /proc reads).
+  /// The threads for the next steps; cheap except when a poll is due (it reads /proc/stat and the
+  /// state of each of this process's threads).
   int poll();
   int current() const { return current_; }
   long long reductions() const { return reductions_; }  // times the count went below the setting

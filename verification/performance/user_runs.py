@@ -136,7 +136,10 @@ def figures_of(s: dict) -> dict:
         disks = s["dem"]["particles"]
         f["DE disk-steps/s"] = disks * parts["dem_steps"] / parts["dem"] if parts["dem"] > 0 else float("nan")
         links = s.get("coupling", {}).get("links", 0)
-        if links:  # the disk links' cost per link (links at the end of the run: few change in these runs)
+        # The disk links' time per link (links at the end of the run: few change in these runs); with
+        # two threads the links' time is the first thread's (ParticleBoundary::apply_seconds), so
+        # this is wall time per link, not CPU time.
+        if links:
             f["links"] = links
             f["ns per link"] = ms["links"] * 1e6 / links
     return f

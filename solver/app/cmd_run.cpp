@@ -123,7 +123,6 @@ int cmd_run(const CliArgs& args) {
       if (model->engine()) model->engine()->set_num_threads(n);
       applied = n;
     }
-    return n;
   };
   govern();  // a first look before the first step: a busy machine is seen, the change confirmed period / 10 later
   opt.after_step = [&] {

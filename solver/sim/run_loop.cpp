@@ -65,7 +65,9 @@ void check_disks(const Model& model, RunResult& res) {
   for (std::size_t i = 0; i < e.size(); ++i) {
     if (e.motion(i) == dem::Motion::inactive) continue;
     const bool inside = x[i] >= 0.0 && x[i] <= lx && y[i] >= 0.0 && y[i] <= ly;  // false for NaN
-    const double speed = (std::hypot(vx[i], vy[i]) + std::abs(om[i]) * r[i]) / C;
+    // |v| as sqrt(vx^2 + vy^2), not hypot (several times dearer, every step for every disk): no
+    // speed comes near the overflow of the squares, and a non-finite one fails the check either way.
+    const double speed = (std::sqrt(vx[i] * vx[i] + vy[i] * vy[i]) + std::abs(om[i]) * r[i]) / C;
     if (inside && speed < units::kStopDiskSpeed) {
       res.disk_speed_max = std::max(res.disk_speed_max, speed);
       if (speed >= units::kMaxDiskSpeed && res.disk_fast_step < 0) {

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "app/summary.hpp"
@@ -59,6 +60,7 @@ int cmd_run(const CliArgs& args) {
   scene::Scene sc;
   std::unique_ptr<sim::Model> model;
   sim::ThreadSetting threads;
+  std::optional<sim::ThreadGovernor> governor;  // fewer threads while other processes hold CPUs
   try {
     sc = scene::load_scene(args.scene, args.overrides, args.unsets);
     const auto need = sim::estimate_memory(sc);
@@ -66,6 +68,10 @@ int cmd_run(const CliArgs& args) {
     // decided once, before anything is built: every parallel region of the run obeys it
     threads = sim::decide_threads(args.threads, sc.run.threads);
     sim::apply_threads(threads);
+    // The governor's first look, before the model is built: a change it sees can be confirmed by the
+    // look before the first step (period / 10 later), so that no step runs oversubscribed.
+    governor.emplace(threads.threads);
+    governor->poll();
     try {
       model = std::make_unique<sim::Model>(sc, threads.threads);
     } catch (const std::bad_alloc&) {  // the estimate fitted, the allocation did not
@@ -113,25 +119,24 @@ int cmd_run(const CliArgs& args) {
   opt.checkpoint_every = sc.output.checkpoint_every;
   opt.checkpoint_seconds = 60.0 * sc.output.checkpoint_minutes;
   // Fewer threads while other processes hold CPUs (same results; summary.json says how often).
-  sim::ThreadGovernor governor(threads.threads);
   long long steps_with_fewer = 0;
   int applied = threads.threads;
   const auto govern = [&] {
-    const int n = governor.poll();
+    const int n = governor->poll();
     if (n != applied) {
       sim::apply_threads({n, threads.source});
       if (model->engine()) model->engine()->set_num_threads(n);
       applied = n;
     }
   };
-  govern();  // a first look before the first step: a busy machine is seen, the change confirmed period / 10 later
+  govern();  // the look before the first step
   opt.after_step = [&] {
     if (applied < threads.threads) ++steps_with_fewer;  // the step just taken
     govern();
   };
   const auto add_governor = [&](nlohmann::json& j) {
-    j["threads_governor"] = {{"steps_with_fewer_threads", steps_with_fewer}, {"fewest_threads", governor.fewest()},
-                             {"reductions", governor.reductions()}};
+    j["threads_governor"] = {{"steps_with_fewer_threads", steps_with_fewer}, {"fewest_threads", governor->fewest()},
+                             {"reductions", governor->reductions()}};
   };
   long long checkpoint_step = -1;
   opt.checkpoint = [&](const sim::LoopState& st) {

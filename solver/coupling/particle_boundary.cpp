@@ -16,12 +16,14 @@ using lb::D2Q9;
 
 namespace {
 constexpr std::size_t kMinLinksForThreads = 4096;  // below, a thread team costs more than it saves
-// e_k and 3 w_k as doubles (D2Q9), for the link loop.
+// e_k and -2 (3 w_k) as doubles (D2Q9), for the link loop: -2 alpha_k = (-6 w_k) rho, the factor of
+// the moving-wall term (paper eq. 6), with the same bits as -2 (3 w_k rho) (scaling by 2 is exact).
 constexpr std::array<double, D2Q9::Q> kEx{0, 1, 0, -1, 0, 1, -1, -1, 1};
 constexpr std::array<double, D2Q9::Q> kEy{0, 0, 1, 0, -1, 1, 1, -1, -1};
-constexpr std::array<double, D2Q9::Q> k3w{3.0 * D2Q9::w[0], 3.0 * D2Q9::w[1], 3.0 * D2Q9::w[2],
-                                          3.0 * D2Q9::w[3], 3.0 * D2Q9::w[4], 3.0 * D2Q9::w[5],
-                                          3.0 * D2Q9::w[6], 3.0 * D2Q9::w[7], 3.0 * D2Q9::w[8]};
+constexpr double k3w(int k) { return 3.0 * D2Q9::w[std::size_t(k)]; }
+constexpr std::array<double, D2Q9::Q> kMinus2x3w{-2.0 * k3w(0), -2.0 * k3w(1), -2.0 * k3w(2),
+                                                 -2.0 * k3w(3), -2.0 * k3w(4), -2.0 * k3w(5),
+                                                 -2.0 * k3w(6), -2.0 * k3w(7), -2.0 * k3w(8)};
 static_assert(kEx[5] == D2Q9::ex[5] && kEy[8] == D2Q9::ey[8] && kEx[6] == D2Q9::ex[6] && kEy[4] == D2Q9::ey[4]);
 }  // namespace
 
@@ -109,7 +111,10 @@ void ParticleBoundary::rebuild_links(const lb::Lattice& lat, const std::vector<N
   nlinks_ = 0;
   fallbacks_ = 0;
   n_ = lat.padded_size();
-  for (int k = 0; k < D2Q9::Q; ++k) shift_[k] = lat.shift(k);
+  for (int k = 0; k < D2Q9::Q; ++k) {
+    shift_[k] = lat.shift(k);
+    fb_of_a_[k] = std::size_t(D2Q9::opp[k]) * n_;  // HotLink::a - this = the FB node's padded index
+  }
   node_offset_.assign(per_disk_.size() + 1, 0);
   for (std::size_t d = 0; d < per_disk_.size(); ++d) {
     nlinks_ += per_disk_[d].size();
@@ -301,54 +306,59 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
       rho[u] = r;
     }
   }
-  // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals.
+  // Pass 2: bounce-back and momentum exchange per link; the disk's sums in locals. rho_of(L) is
+  // the FB node's density: from the fluid's density field or from pass 1 (one loop for each, so
+  // that the choice is not made per link).
   const double xc = disks_.x[d], yc = disks_.y[d];
   const double vx = disks_.vx[d], vy = disks_.vy[d], om = disks_.omega[d];
   double mass = 0.0, sfx = 0.0, sfy = 0.0, stq = 0.0;
-  for (std::size_t l = 0; l < nl; ++l) {
-    const HotLink& L = links[l];
-    const int k = L.k;
-    const double ex = kEx[k], ey = kEy[k];
-    // f_k(x_FB, t+), the FB node's post-collision population towards the SB node, is read at
-    // `in`; f_o(x_FB, t + dt), the population entering x_FB from the wall, is written at `out`.
-    const std::size_t in = Swapped ? L.a : L.b, out = Swapped ? L.b : L.a;
-    const double fk = fn[in];
-    // Boundary velocity at the wall point x_FB + q e_k, V_b = v + omega x r (paper eq. 6; simple: q = 1/2).
-    const double rx = L.wx - xc, ry = L.wy - yc;
-    const double ubx = vx - om * ry, uby = vy + om * rx;  // DiskGeometry::surface_velocity
-    const double eu = ex * ubx + ey * uby;
-    // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
-    // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
-    // (The FB node's padded index is a - opp(k) n, BoundaryLink::a.)
-    const double rho_fb = density_ ? density_[L.a - std::size_t(D2Q9::opp[k]) * n_] : rho[L.node];
-    const double alpha = k3w[k] * rho_fb;
-    const double moving = -2.0 * alpha * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
-    double fo;
-    if (!Interpolating || !L.interpolated) {
-      // f_{-sigma i}(x_FB, t + dt) = f_{sigma i}(x_FB, t+) - 2 alpha V_b . e_i   (paper eq. 6)
-      fo = fk + moving;
-    } else if (const double q = qs[l]; q < 0.5) {
-      // f_o(x_FB, t+1) = 2q f_k(x_FB, t+) + (1 - 2q) f_k(x_FB - e_k, t+) + moving term
-      // (Bouzidi, Firdaouss & Lallemand 2001, linear, q < 1/2; moving-wall term: Lallemand & Luo 2003).
-      // f_k(x_FB - e_k, t+), the population k entering x_FB, sits one step -e_k from `in`.
-      fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[in - shift_[k]] + moving;
-    } else {
-      // f_o(x_FB, t+1) = [f_k(x_FB, t+) + (2q - 1) f_o(x_FB, t+) + moving term] / (2q)
-      // (Bouzidi et al. 2001, linear, q >= 1/2; moving-wall term / 2q: Lallemand & Luo 2003).
-      // f_o(x_FB, t+), the FB node's post-collision population o, sits one step -e_k from `out`.
-      fo = (fk + (2.0 * q - 1.0) * fn[out - shift_[k]] + moving) / (2.0 * q);
+  const auto links_loop = [&](auto rho_of) {
+    for (std::size_t l = 0; l < nl; ++l) {
+      const HotLink& L = links[l];
+      const int k = L.k;
+      const double ex = kEx[k], ey = kEy[k];
+      // f_k(x_FB, t+), the FB node's post-collision population towards the SB node, is read at
+      // `in`; f_o(x_FB, t + dt), the population entering x_FB from the wall, is written at `out`.
+      const std::size_t in = Swapped ? L.a : L.b, out = Swapped ? L.b : L.a;
+      const double fk = fn[in];
+      // Boundary velocity at the wall point x_FB + q e_k, V_b = v + omega x r (paper eq. 6; simple: q = 1/2).
+      const double rx = L.wx - xc, ry = L.wy - yc;
+      const double ubx = vx - om * ry, uby = vy + om * rx;  // DiskGeometry::surface_velocity
+      const double eu = ex * ubx + ey * uby;
+      // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
+      // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
+      const double moving = kMinus2x3w[k] * rho_of(L) * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
+      double fo;
+      if (!Interpolating || !L.interpolated) {
+        // f_{-sigma i}(x_FB, t + dt) = f_{sigma i}(x_FB, t+) - 2 alpha V_b . e_i   (paper eq. 6)
+        fo = fk + moving;
+      } else if (const double q = qs[l]; q < 0.5) {
+        // f_o(x_FB, t+1) = 2q f_k(x_FB, t+) + (1 - 2q) f_k(x_FB - e_k, t+) + moving term
+        // (Bouzidi, Firdaouss & Lallemand 2001, linear, q < 1/2; moving-wall term: Lallemand & Luo 2003).
+        // f_k(x_FB - e_k, t+), the population k entering x_FB, sits one step -e_k from `in`.
+        fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[in - shift_[k]] + moving;
+      } else {
+        // f_o(x_FB, t+1) = [f_k(x_FB, t+) + (2q - 1) f_o(x_FB, t+) + moving term] / (2q)
+        // (Bouzidi et al. 2001, linear, q >= 1/2; moving-wall term / 2q: Lallemand & Luo 2003).
+        // f_o(x_FB, t+), the FB node's post-collision population o, sits one step -e_k from `out`.
+        fo = (fk + (2.0 * q - 1.0) * fn[out - shift_[k]] + moving) / (2.0 * q);
+      }
+      fn[out] = fo;
+      mass += fo - fk;  // f_k left the fluid into the SB node, f_o entered it
+      // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et
+      // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).
+      const double f = fk + fo;
+      const double Fx = f * ex, Fy = f * ey;
+      sfx += Fx;
+      sfy += Fy;
+      // T_sigma = r_c x F_sigma, r_c from the centre to the wall point of the link   (paper eq. 8)
+      stq += rx * Fy - ry * Fx;
     }
-    fn[out] = fo;
-    mass += fo - fk;  // f_k left the fluid into the SB node, f_o entered it
-    // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et
-    // al. 2002); for simple bounce-back it equals 2 [f_k - alpha V_b . e_k] e_k (paper eq. 7).
-    const double f = fk + fo;
-    const double Fx = f * ex, Fy = f * ey;
-    sfx += Fx;
-    sfy += Fy;
-    // T_sigma = r_c x F_sigma, r_c from the centre to the wall point of the link   (paper eq. 8)
-    stq += rx * Fy - ry * Fx;
-  }
+  };
+  if (density_)  // the FB node's padded index is a - opp(k) n (BoundaryLink::a)
+    links_loop([this](const HotLink& L) { return density_[L.a - fb_of_a_[L.k]]; });
+  else
+    links_loop([rho](const HotLink& L) { return rho[L.node]; });
   fx_[d] = sfx;
   fy_[d] = sfy;
   tq_[d] = stq;

@@ -134,6 +134,7 @@ class ParticleBoundary final : public lb::RowFusedBoundary {
   void run_disk(std::size_t d, double* f);
   std::size_t n_ = 0;                       // padded lattice size (component stride)
   std::ptrdiff_t shift_[lb::D2Q9::Q] = {};  // index shift of each direction
+  std::size_t fb_of_a_[lb::D2Q9::Q] = {};   // opp(k) x padded size: HotLink::a minus the FB node's index
   std::size_t fallbacks_ = 0;
   const double* density_ = nullptr;
   std::vector<double> fx_, fy_, tq_;

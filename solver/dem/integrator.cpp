@@ -1,14 +1,23 @@
 #include "dem/integrator.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
 
 #include "dem/damping.hpp"
 #include "dem/parallel.hpp"
 
 namespace lbde::dem {
+
+namespace {
+// Two doubles (two uint64) as one value: GCC/Clang vector extensions, one SSE2 register on x86-64,
+// element-wise IEEE operations (the same bits as the two scalar operations) on every target.
+using Lanes2 = double __attribute__((vector_size(16)));
+using Bits2 = std::uint64_t __attribute__((vector_size(16)));
+static_assert(offsetof(SlotForce, fy) == offsetof(SlotForce, fx) + sizeof(double));
+}  // namespace
 
 void DriftResult::add(const DriftResult& o) {
   work_boundary += o.work_boundary;
@@ -143,16 +152,20 @@ KickResult gather_and_kick(Particles& p, const Incidence& inc, const ContactOutp
     for (std::size_t i = begin; i < end; ++i) {
       const auto m = static_cast<Motion>(motion[i]);
       if (m == Motion::inactive) continue;
-      double fx = 0.0, fy = 0.0, fs = 0.0;
+      // (fx, fy) as one pair of lanes: each lane adds in the same order as two scalar sums would
+      Lanes2 fxy{0.0, 0.0};
+      double fs = 0.0;
       for (std::int32_t q = off[i]; q < off[i + 1]; ++q) {  // fixed order: increasing slot
-        const std::int32_t c = code[q];
+        const auto c = static_cast<std::uint32_t>(code[q]);  // row << 1 | column b, never negative
         const SlotForce& sf = of[c >> 1];
-        // Newton's third law for column b: flip the sign bit (exact negation, no branch)
+        Lanes2 f;
+        std::memcpy(&f, &sf.fx, sizeof f);  // sf.fx, sf.fy
+        // Newton's third law for column b: flip the sign bits (exact negation, no branch)
         const std::uint64_t flip = static_cast<std::uint64_t>(c & 1) << 63;
-        fx += std::bit_cast<double>(std::bit_cast<std::uint64_t>(sf.fx) ^ flip);
-        fy += std::bit_cast<double>(std::bit_cast<std::uint64_t>(sf.fy) ^ flip);
+        fxy += reinterpret_cast<Lanes2>(reinterpret_cast<Bits2>(f) ^ Bits2{flip, flip});
         fs += sf.fs;
       }
+      double fx = fxy[0], fy = fxy[1];
       double tq = radius[i] * fs;  // torque of the tangential forces: r_i Fs (same sign on both disks of a pair)
       if (m == Motion::free) {
         fx += efx[i] + mass[i] * gx;  // external load slot and gravity m g

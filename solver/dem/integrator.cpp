@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -159,7 +160,7 @@ KickResult gather_and_kick(Particles& p, const Incidence& inc, const ContactOutp
         const auto c = static_cast<std::uint32_t>(code[q]);  // row << 1 | column b, never negative
         const SlotForce& sf = of[c >> 1];
         Lanes2 f;
-        std::memcpy(&f, &sf.fx, sizeof f);  // sf.fx, sf.fy
+        std::memcpy(&f, reinterpret_cast<const char*>(&sf) + offsetof(SlotForce, fx), sizeof f);  // sf.fx, sf.fy
         // Newton's third law for column b: flip the sign bits (exact negation, no branch)
         const std::uint64_t flip = static_cast<std::uint64_t>(c & 1) << 63;
         fxy += reinterpret_cast<Lanes2>(reinterpret_cast<Bits2>(f) ^ Bits2{flip, flip});

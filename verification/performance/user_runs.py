@@ -13,7 +13,8 @@ Scenes
 Measured (never judged)
     one thread and two threads alone; two `--threads 1` runs side by side (each against one
     alone); a 2-thread run while another process holds one core, against a 1-thread run beside
-    the same process. Each figure is the best of REPEATS runs (full mode).
+    the same process. Each figure is the best of REPEATS runs (full mode), taken in rounds that
+    run every measurement of a scene once (measure()).
 """
 from __future__ import annotations
 
@@ -145,53 +146,62 @@ def figures_of(s: dict) -> dict:
     return f
 
 
+def pair_run(lbde, scene, sets, outs, steps) -> list:
+    """Two `--threads 1` runs started together; their summaries."""
+    procs = [subprocess.Popen(command(lbde, scene, sets, o, 1, steps), stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for o in outs]
+    return [finish(p, o) for p, o in zip(procs, outs)]
+
+
+def beside_busy_core(lbde, scene, sets, out, threads, steps, hog_scene, hog_out) -> dict:
+    """One run while another process (a 1-thread periodic run longer than it) holds one core."""
+    hog = subprocess.Popen(command(lbde, hog_scene, [], hog_out, 1, 10 ** 7), stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL)
+    time.sleep(0.3)
+    try:
+        return run_once(lbde, scene, sets, out, threads, steps)
+    finally:
+        hog.terminate()
+        hog.wait()
+
+
 def measure(lbde: str, work: Path, mode: str) -> dict:
-    """Every measurement of the module; returns {"runs": [...], "side_by_side": [...], "busy": [...]}."""
+    """Every measurement of the module; returns {"runs": [...], "side_by_side": [...], "busy": [...]}.
+
+    The repetitions are rounds: each round runs every measurement of a scene once (alone with 1
+    and 2 threads, their periodic lattices, the pair side by side, both runs beside a busy core),
+    so that the runs a ratio compares are minutes apart at most, whatever the machine's load does
+    meanwhile. Each figure is the best of its runs over the rounds."""
     work.mkdir(parents=True, exist_ok=True)
     reps, steps = REPEATS[mode], STEPS[mode]
     runs, side, busy = [], [], []
     for name, (scene, sets) in scenes(lbde, work).items():
-        alone = {}
+        alone, periodic, pairs, beside = {1: [], 2: []}, {1: [], 2: []}, [], {1: [], 2: []}
+        per_path = None
+        for k in range(reps):
+            for t in (1, 2):
+                alone[t].append(run_once(lbde, scene, sets, work / f"{name}_t{t}_{k}", t, steps[name]))
+                per_path = per_path or periodic_scene(work, name, alone[t][-1])
+                periodic[t].append(run_once(lbde, per_path, [], work / f"periodic_{name}_t{t}_{k}", t,
+                                            steps["periodic"]))
+            pairs.append(pair_run(lbde, scene, sets, [work / f"{name}_pair{k}_{i}" for i in (0, 1)], steps[name]))
+            for t in (1, 2):
+                beside[t].append(beside_busy_core(lbde, scene, sets, work / f"{name}_busy_t{t}_{k}", t, steps[name],
+                                                  per_path, work / f"hog_{name}_{t}_{k}"))
         for t in (1, 2):
-            alone[t] = best([run_once(lbde, scene, sets, work / f"{name}_t{t}_{k}", t, steps[name])
-                             for k in range(reps)])
-            per_path = periodic_scene(work, name, alone[t])
-            per = best([run_once(lbde, per_path, [], work / f"periodic_{name}_t{t}_{k}", t, steps["periodic"])
-                        for k in range(reps)])
-            row = {"scene": name, **figures_of(alone[t]), "periodic MLUPS": per["mlups"],
-                   "/ periodic": alone[t]["mlups"] / per["mlups"]}
+            a, per = best(alone[t]), best(periodic[t])
+            row = {"scene": name, **figures_of(a), "periodic MLUPS": per["mlups"], "/ periodic": a["mlups"] / per["mlups"]}
             if "fluid_step ms" in row:  # the lattice part: nodes / fluid-step time against the periodic lattice
-                cells = alone[t]["lattice"]["nx"] * alone[t]["lattice"]["ny"]
+                cells = a["lattice"]["nx"] * a["lattice"]["ny"]
                 row["lattice part MLUPS"] = cells / (row["fluid_step ms"] * 1e-3) / 1e6
                 row["lattice part / periodic"] = row["lattice part MLUPS"] / per["mlups"]
             runs.append(row)
-        # Two --threads 1 runs side by side, each against one alone.
-        best_pair = None
-        for k in range(reps):
-            outs = [work / f"{name}_pair{k}_{i}" for i in (0, 1)]
-            procs = [subprocess.Popen(command(lbde, scene, sets, o, 1, steps[name]), stdout=subprocess.PIPE,
-                                      stderr=subprocess.PIPE, text=True) for o in outs]
-            pair = [finish(p, o) for p, o in zip(procs, outs)]
-            if best_pair is None or min(s["steps_per_s"] for s in pair) > min(s["steps_per_s"] for s in best_pair):
-                best_pair = pair
-        side.append({"scene": name, "alone steps/s": alone[1]["steps_per_s"],
-                     "side by side steps/s": [s["steps_per_s"] for s in best_pair],
-                     "kept": min(s["steps_per_s"] for s in best_pair) / alone[1]["steps_per_s"]})
-        # Another process holds one core (a 1-thread periodic run longer than the measured one).
-        rates = {}
-        for t in (1, 2):
-            got = []
-            for k in range(reps):
-                hog_out = work / f"hog_{name}_{t}_{k}"
-                hog = subprocess.Popen(command(lbde, periodic_scene(work, name, alone[1]), [], hog_out, 1, 10 ** 7),
-                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-                time.sleep(0.3)
-                try:
-                    got.append(run_once(lbde, scene, sets, work / f"{name}_busy_t{t}_{k}", t, steps[name]))
-                finally:
-                    hog.terminate()
-                    hog.wait()
-            rates[t] = best(got)["steps_per_s"]
+        # Two --threads 1 runs side by side (the pair whose slower run is fastest), each against one alone.
+        one = best(alone[1])["steps_per_s"]
+        best_pair = max(pairs, key=lambda pair: min(s["steps_per_s"] for s in pair))
+        side.append({"scene": name, "alone steps/s": one, "side by side steps/s": [s["steps_per_s"] for s in best_pair],
+                     "kept": min(s["steps_per_s"] for s in best_pair) / one})
+        rates = {t: best(beside[t])["steps_per_s"] for t in (1, 2)}
         busy.append({"scene": name, "1 thread steps/s": rates[1], "2 threads steps/s": rates[2],
                      "2 / 1": rates[2] / rates[1]})
     return {"runs": runs, "side_by_side": side, "busy": busy}

@@ -29,7 +29,8 @@ add_library(lbde_coupling STATIC coupling/solid_map.cpp coupling/particle_bounda
 target_link_libraries(lbde_coupling PUBLIC lbde_lb lbde_dem)
 
 add_library(lbde_sim STATIC sim/fluid_setup.cpp sim/model.cpp sim/snapshot.cpp sim/reporters.cpp sim/run_loop.cpp
-  sim/reporter_state.cpp sim/model_state_io.cpp sim/checkpoint.cpp sim/memory_estimate.cpp sim/threads.cpp)
+  sim/reporter_state.cpp sim/model_state_io.cpp sim/checkpoint.cpp sim/memory_estimate.cpp sim/threads.cpp
+  sim/step_control.cpp)
 target_link_libraries(lbde_sim PUBLIC lbde_lb lbde_scene lbde_io lbde_dem lbde_coupling)
 
 add_executable(lbde app/main.cpp app/cli_args.cpp app/cmd_run.cpp app/cmd_info.cpp app/summary.cpp)

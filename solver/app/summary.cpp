@@ -20,7 +20,7 @@ nlohmann::json summary_json(const sim::Model& model, const std::string& status, 
                       {"threads", threads.threads}, {"threads_from", threads.source}, {"dt", model.dt()}};
   j["kind"] = model.coupler() ? "coupled" : model.fluid() ? "fluid" : "dem";
   if (const auto* f = model.fluid()) {
-    j["lattice"] = lattice_json(sim::lattice_params(sc, *model.units()));
+    j["lattice"] = lattice_json(sim::lattice_params(sc, *model.scene_units()));  // the scene's own step
     j["lattice"]["storage"] = f->storage_name();  // in place (AA) or two lattices: the same bits
     j["lattice"]["kernel_isa"] = f->sweep().isa();
   }
@@ -52,6 +52,16 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
                            {"period2_amplitude", r.period2 >= 0 ? nlohmann::json(r.period2) : nlohmann::json(nullptr)}};
   }
   add_disk_speed(j, r, model);
+  if (const auto* c = model.step_control()) {
+    const auto& run = model.scene().run;
+    j["adaptive_step"] = {
+        {"max_mach", c->bounded() ? nlohmann::json(run.max_mach) : nlohmann::json(nullptr)},
+        {"schedule", !c->bounded()}, {"mach_every", run.mach_every}, {"dt_unit", model.unit_dt()},
+        {"n_scene", c->n_max()}, {"n_final", c->n()}, {"n_min", c->n_min_seen()}, {"changes", c->changes()},
+        {"dt_final", model.dt()}, {"lambda_final", model.units()->lambda()},
+        // u/C at the looks (every mach_every steps): the largest, and the looks above the bound
+        {"mach_max_at_looks", c->mach_max_seen()}, {"looks_over_bound", c->looks_over_bound()}};
+  }
   if (model.scene().run.stop_when_empty) j["emptied"] = model.emptied();  // the run ended with no free disk left
   if (const auto* e = model.engine()) {
     const long long de_steps = e->step_count();

@@ -179,6 +179,11 @@ void Coupler::dem_substeps() {
   timers_.dem_steps += opt_.substeps;
 }
 
+void Coupler::set_substeps(long n) {
+  if (n < 1) throw std::invalid_argument("DE sub-steps per LB step must be >= 1");
+  opt_.substeps = n;
+}
+
 void Coupler::step() {
   map();
   fluid_step();

@@ -97,6 +97,9 @@ class Coupler {
   const CouplerTimers& timers() const { return timers_; }
   const CouplingOptions& options() const { return opt_; }
   double dt_dem() const { return dt_dem_; }
+  // DE sub-steps per LB step from the next step on (an adaptive LB step dt_LB = n dt_DE: the DE step
+  // stays, the LB step follows n; the converter the coupler reads is already the new step's).
+  void set_substeps(long n);
   // Hydrodynamic force [N] and torque [N m] applied to each disk over the last DE sub-steps.
   const std::vector<double>& applied_fx() const { return afx_; }
   const std::vector<double>& applied_fy() const { return afy_; }

@@ -27,8 +27,16 @@ class Boundary {
   virtual bool in_place_ready() const { return false; }
   virtual BoundaryStage stage() const = 0;
   virtual std::string describe() const = 0;
+  // The LB step is now `scale` times the step the operator was built for (an adaptive step, h and
+  // nu fixed; Dupuis & Chopard 2003): lattice velocities are scale x their built values, lattice
+  // density deviations scale^2 x theirs (the physical pressure is kept). Set from the built values,
+  // not the previous ones, so that a level's values do not depend on the path to it. Operators with
+  // no lattice-unit values of their own (periodic, walls at rest, the disk links, which read the
+  // disks' velocities anew at every map) keep the default.
+  virtual void set_time_scale(double scale);
 };
 
+inline void Boundary::set_time_scale(double) {}
 inline void Boundary::fill_ghosts(const Lattice&, double*, double, double) {}
 
 // A boundary with a row-fused form for the in-place sweep: together, begin_rows(), apply_rows() on

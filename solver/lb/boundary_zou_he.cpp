@@ -7,16 +7,21 @@ namespace lbde::lb {
 
 ZouHeBoundary ZouHeBoundary::pressure(Side side, double rho) {
   ZouHeBoundary b(side, true);
-  b.rho_ = rho;
+  b.rho_ = b.rho0_ = rho;
   return b;
 }
 
 ZouHeBoundary ZouHeBoundary::velocity(Side side, std::vector<double> ux, std::vector<double> uy) {
   if (ux.size() != uy.size()) throw std::invalid_argument("Zou-He velocity: ux and uy sizes differ");
   ZouHeBoundary b(side, false);
-  b.ux_ = std::move(ux);
-  b.uy_ = std::move(uy);
+  b.ux_ = b.ux0_ = std::move(ux);
+  b.uy_ = b.uy0_ = std::move(uy);
   return b;
+}
+
+void ZouHeBoundary::set_time_scale(double scale) {
+  rho_ = 1.0 + scale * scale * (rho0_ - 1.0);  // rho - 1 = p / (rho0 c_s^2), c_s^2 = C^2 / 3 with C = h / dt
+  for (std::size_t k = 0; k < ux_.size(); ++k) ux_[k] = scale * ux0_[k], uy_[k] = scale * uy0_[k];
 }
 
 void ZouHeBoundary::apply(const Lattice& lat, double* fn, double gx, double gy) {

@@ -22,6 +22,9 @@ class ZouHeBoundary final : public Boundary {
   BoundaryStage stage() const override { return BoundaryStage::Open; }
   std::string describe() const override;
   Side side() const { return side_; }
+  // Pressure: rho = 1 + scale^2 (rho_built - 1) (the physical pressure p = rho0 c_s^2 (rho - 1) kept
+  // while c_s = C / sqrt(3) changes with the step); velocity: u = scale x u_built.
+  void set_time_scale(double scale) override;
 
  private:
   ZouHeBoundary(Side side, bool is_pressure) : side_(side), is_pressure_(is_pressure) {}
@@ -31,6 +34,8 @@ class ZouHeBoundary final : public Boundary {
   bool is_pressure_;
   double rho_ = 1.0;
   std::vector<double> ux_, uy_;
+  double rho0_ = 1.0;               // as built
+  std::vector<double> ux0_, uy0_;   // as built
 };
 
 }  // namespace lbde::lb

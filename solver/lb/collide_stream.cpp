@@ -227,6 +227,10 @@ class CollideStreamSweep final : public CollideStream {
   CollideStreamSweep(Collision c, std::string name, StoreMode mode, KernelIsa isa)
       : c_(c), name_(std::move(name)), mode_(mode), isa_(isa) {}
   std::string name() const override { return name_; }
+  Relaxation relaxation() const override { return {c_.lambda_plus, c_.lambda_minus}; }
+  std::unique_ptr<CollideStream> with_lambda(double lambda) const override {
+    return std::make_unique<CollideStreamSweep<Collision>>(c_.with_lambda(lambda), name_, mode_, isa_);
+  }
 
   std::string isa() const override {
 #if LBDE_RUNTIME_DISPATCH

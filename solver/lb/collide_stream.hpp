@@ -54,6 +54,14 @@ class CollideStream {
   virtual void run_in_place(const Lattice& lat, double* f, bool odd, double gx, double gy,
                             const RowHook* rows = nullptr, double* density = nullptr) const = 0;
   virtual std::string name() const = 0;
+  // The relaxation times of the even and odd parts (lambda+ and lambda-; both lambda for BGK).
+  struct Relaxation {
+    double plus, minus;
+  };
+  virtual Relaxation relaxation() const = 0;
+  // The same sweep (collision family, store mode, instruction set) at relaxation time lambda+ =
+  // `lambda`; TRT keeps its magic parameter Lambda (Ginzburg et al. 2008), so its walls stay put.
+  virtual std::unique_ptr<CollideStream> with_lambda(double lambda) const = 0;
   // Whether run() on this lattice uses streaming stores.
   virtual bool streaming(const Lattice& lat) const = 0;
   // The instruction set run() uses for the row loop, e.g. "avx512 (run-time dispatch)".

@@ -8,8 +8,10 @@ namespace lbde::lb {
 
 struct BGKCollision {
   double omega;  // 1 / lambda
+  double lambda_plus, lambda_minus;  // both lambda (the TRT names, for the step rescale)
 
-  explicit BGKCollision(double lambda) : omega(1.0 / lambda) {}
+  explicit BGKCollision(double lambda) : omega(1.0 / lambda), lambda_plus(lambda), lambda_minus(lambda) {}
+  BGKCollision with_lambda(double lambda) const { return BGKCollision(lambda); }
 
   // f_i <- f_i - (f_i - f_i^eq)/lambda + (1 - 1/(2 lambda)) S_i   (paper eq. 2; Guo et al. 2002, eq. 19)
   template <bool Forced>

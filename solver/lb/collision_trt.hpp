@@ -9,10 +9,14 @@ namespace lbde::lb {
 struct TRTCollision {
   double omega_plus;   // 1 / lambda+, sets the viscosity nu = (lambda+ - 1/2)/3
   double omega_minus;  // 1 / lambda-, from the magic parameter
+  double lambda_plus, lambda_minus, magic;  // as given and derived (not read by collide())
 
   // Magic parameter Lambda = (lambda+ - 1/2)(lambda- - 1/2)   (Ginzburg et al. 2008, eq. 9)
-  TRTCollision(double lambda_plus, double magic)
-      : omega_plus(1.0 / lambda_plus), omega_minus(1.0 / (0.5 + magic / (lambda_plus - 0.5))) {}
+  TRTCollision(double lp, double m)
+      : omega_plus(1.0 / lp), omega_minus(1.0 / (0.5 + m / (lp - 0.5))), lambda_plus(lp),
+        lambda_minus(0.5 + m / (lp - 0.5)), magic(m) {}
+  // The same Lambda at another lambda+ (an adaptive LB step: the bounce-back wall stays put).
+  TRTCollision with_lambda(double lp) const { return TRTCollision(lp, magic); }
 
   // f_i <- f_i - w+ (f_i^+ - feq_i^+) - w- (f_i^- - feq_i^-) + (1 - w+/2) S_i^+ + (1 - w-/2) S_i^-
   //   (Ginzburg et al. 2008, eq. 5; the source split as in Seta 2013 / Guo et al. 2002)

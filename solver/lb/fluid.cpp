@@ -1,6 +1,7 @@
 #include "lb/fluid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -8,13 +9,14 @@
 #include <vector>
 
 #include "lb/equilibrium.hpp"
+#include "lb/time_rescale.hpp"
 
 namespace lbde::lb {
 
 Fluid::Fluid(int nx, int ny, std::unique_ptr<CollideStream> sweep,
              std::vector<std::unique_ptr<Boundary>> boundaries, double gx, double gy, Storage storage)
     : lat_(nx, ny), pop_(lat_, 1), sweep_(std::move(sweep)), boundaries_(std::move(boundaries)),
-      gx_(gx), gy_(gy), storage_(storage) {
+      gx_(gx), gy_(gy), gx0_(gx), gy0_(gy), storage_(storage) {
   std::stable_sort(boundaries_.begin(), boundaries_.end(),
                    [](const auto& a, const auto& b) { return a->stage() < b->stage(); });
   const bool ready = std::all_of(boundaries_.begin(), boundaries_.end(),
@@ -82,6 +84,74 @@ void Fluid::set_equilibrium(int i, int j, double rho, double ux, double uy) {
   const std::size_t p = lat_.index(i, j);
   const double vx = ux - 0.5 * gx_, vy = uy - 0.5 * gy_;  // populations carry rho u - F/2
   for (int k = 0; k < D2Q9::Q; ++k) pop_.cur_base()[slot(k, p)] = equilibrium(k, rho, vx, vy);
+}
+
+void Fluid::set_time_scale(double scale, std::unique_ptr<CollideStream> next) {
+  sweep_ = std::move(next);
+  gx_ = scale * scale * gx0_, gy_ = scale * scale * gy0_;  // F_lat = F dt^2 / h (per unit mass)
+  for (const auto& b : boundaries_) b->set_time_scale(scale);
+}
+
+void Fluid::rescale_time(double s, double scale, std::unique_ptr<CollideStream> next, double rho_ref,
+                         const std::int32_t* skip) {
+  if (swapped_) throw std::logic_error("Fluid::rescale_time: the populations are in the swapped (AA) layout");
+  const auto before = sweep_->relaxation(), after = next->relaxation();
+  TimeRescale t;
+  t.s = s;
+  t.c_even = after.plus / before.plus * s;       // lb/time_rescale.hpp: n+ ~ lambda+ grad u
+  t.c_odd = after.minus / before.minus * s * s;  // n- (beyond its first moment) ~ lambda- s^2
+  t.rho_ref = rho_ref;
+  t.gx = gx_, t.gy = gy_;
+  set_time_scale(scale, std::move(next));
+  t.gx2 = gx_, t.gy2 = gy_;
+  const int nx = lat_.nx(), ny = lat_.ny();
+  double* base = pop_.cur_base();
+#pragma omp parallel for schedule(static) if (lat_.cells() >= 16384)
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (skip && skip[std::size_t(i) + std::size_t(nx) * j] >= 0) continue;
+      const std::size_t p = lat_.index(i, j);
+      double f[D2Q9::Q];
+      for (int k = 0; k < D2Q9::Q; ++k) f[k] = base[slot(k, p)];
+      t.apply(f);
+      for (int k = 0; k < D2Q9::Q; ++k) base[slot(k, p)] = f[k];
+    }
+}
+
+double Fluid::max_speed(const std::int32_t* skip) const {
+  const int nx = lat_.nx(), ny = lat_.ny();
+  double u2max = 0;
+#pragma omp parallel reduction(max : u2max) if (lat_.cells() >= 16384)
+  {
+    std::vector<Moments> row(static_cast<std::size_t>(nx));
+#pragma omp for schedule(static)
+    for (int j = 0; j < ny; ++j) {
+      row_moments(j, row.data());
+      for (int i = 0; i < nx; ++i) {
+        if (skip && skip[std::size_t(i) + std::size_t(nx) * j] >= 0) continue;
+        const Moments& m = row[std::size_t(i)];
+        const double u2 = m.ux * m.ux + m.uy * m.uy;
+        if (!(u2 <= u2max)) u2max = std::isnan(u2) ? INFINITY : u2;  // a non-finite node reads as infinitely fast
+      }
+    }
+  }
+  return std::sqrt(u2max);
+}
+
+double Fluid::mean_density(const std::int32_t* skip) const {
+  const int nx = lat_.nx(), ny = lat_.ny();
+  double sum = 0;
+  long long count = 0;
+  std::vector<Moments> row(static_cast<std::size_t>(nx));
+  for (int j = 0; j < ny; ++j) {  // serial: the same sum, in the same order, for any thread count
+    row_moments(j, row.data());
+    for (int i = 0; i < nx; ++i) {
+      if (skip && skip[std::size_t(i) + std::size_t(nx) * j] >= 0) continue;
+      sum += row[std::size_t(i)].rho;
+      ++count;
+    }
+  }
+  return count ? sum / double(count) : 1.0;
 }
 
 void Fluid::step() {

@@ -44,6 +44,24 @@ class Fluid {
   // Adds a boundary operator (kept in stage order); returns it for its owner's use. One without an
   // in-place form turns an automatic in-place fluid into a two-lattice one (state kept).
   Boundary& add_boundary(std::unique_ptr<Boundary> b);
+  // The LB step changes by s = dt' / dt, h and nu fixed (an adaptive step): every node not skipped
+  // (skip[i + nx j] >= 0, e.g. a solid map's owners; nullptr: none) is carried into the new units
+  // (lb/time_rescale.hpp, deviations of the density about rho_ref), the sweep becomes `next` (the
+  // same collision at the new step's lambda+), and the body force and every boundary take the time
+  // scale `scale` = the new step / the step they were built for (Boundary::set_time_scale).
+  // Natural layout only (!swapped(): any state of a two-lattice fluid, an in-place one after an odd
+  // sweep); throws std::logic_error otherwise.
+  void rescale_time(double s, double scale, std::unique_ptr<CollideStream> next, double rho_ref,
+                    const std::int32_t* skip);
+  // The parameters of time scale `scale` without touching the populations (a checkpoint's state is
+  // already in its step's units): the sweep becomes `next`, the body force and the boundaries follow.
+  void set_time_scale(double scale, std::unique_ptr<CollideStream> next);
+  // In place, after an even sweep: populations in the swapped layout, halo ghosts filled.
+  bool swapped() const { return swapped_; }
+  // The largest |u| (Guo velocity, lattice units: u / C) over the nodes not skipped (as rescale_time).
+  double max_speed(const std::int32_t* skip) const;
+  // Mean density over the nodes not skipped.
+  double mean_density(const std::int32_t* skip) const;
   // Sets node (i, j) to f^eq(rho, u) with the Guo shift (used to refill uncovered nodes).
   void set_equilibrium(int i, int j, double rho, double ux, double uy);
 
@@ -111,6 +129,7 @@ class Fluid {
   void step_in_place(bool even);
 
   double gx_, gy_;
+  double gx0_, gy0_;  // as built (time scale 1)
   long steps_ = 0;
   Storage storage_;
   bool in_place_ = false;

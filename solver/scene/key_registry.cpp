@@ -112,7 +112,8 @@ const std::vector<KeySpec>& key_registry() {
       // [run]
       {"run.steps", "integer", "-", "one of steps, time, steady_tol", "Number of LB steps."},
       {"run.time", "float", "s", "one of steps, time, steady_tol",
-       "Physical time to simulate (rounded to whole steps; summary.json gives the exact time)."},
+       "Physical time to simulate (rounded to whole steps; with an adaptive step, run.max_mach, up to the first "
+       "step that reaches it; summary.json gives the exact time)."},
       {"run.steady_tol", "float", "-", "one of steps, time, steady_tol",
        "Stop when max|m(t) - m(t - check_every)| / max|m(t)| < steady_tol, where m(t) = (u(t) + 2 u(t-1) + "
        "u(t-2)) / 4 is the mean of the two-step means of the velocity field at t and t-1. A steady field "
@@ -129,6 +130,26 @@ const std::vector<KeySpec>& key_registry() {
        "End the run at the first step after which no free disk is left (each left through a [[sinks]] "
        "region, or none was free): nothing can change in the particles any more. The outputs end with that "
        "step's state; summary.json says emptied = true and the time. Scenes with a [dem] table only."},
+      {"run.max_mach", "float", "-", "unset",
+       "Bound on the Mach number u/C (paper: M = v_max / C, the largest fluid speed over the lattice speed "
+       "C = h / dt; the paper asks for <= 0.1). Set: the LB step adapts to the flow, dt_LB = n dt_unit with "
+       "an integer n, dt_unit = dt_DE with discrete elements (the DE step is fixed) or the scene's step / "
+       "run.dt_divisions without; n starts at the scene's own (from collision.lambda) and is never above it, "
+       "is lowered when u/C passes 0.95 x the bound (to about 0.85 x the bound) and raised again when the flow "
+       "slows (to about 0.8 x the bound, not within 10 looks of a lowering). At each change the state is "
+       "carried into the new units exactly (h and nu fixed; lambda+ - 1/2 scales with the step; with TRT the "
+       "magic parameter stays, so the walls do not move). Unset: the fixed step, bitwise as without the key. "
+       "One warning when the bound cannot be held at n = 1; timeseries.csv gains dt_lb, lb_substeps and "
+       "lambda, summary.json adaptive_step. Scenes with a [fluid] table only."},
+      {"run.mach_every", "integer", "-", "10", "LB steps between two looks at u/C (adaptive step only)."},
+      {"run.dt_divisions", "integer", "-", "10",
+       "Adaptive step without discrete elements: the scene's step is dt_divisions units, the LB step n units "
+       "with n in [1, dt_divisions]."},
+      {"run.step_changes.#.time", "float", "s", "required",
+       "An imposed schedule of LB steps instead of run.max_mach (e.g. verification): from the first step at or "
+       "after this time on, the LB step is n units (as run.max_mach); changes in increasing time."},
+      {"run.step_changes.#.n", "integer", "-", "required",
+       "The LB step from then on, in units of dt_unit (see run.max_mach); at most the scene's own."},
       {"run.threads", "integer", "-", "0",
        "Threads of every parallel part of the run (lattice sweep, disk links, DE engine). Order: "
        "`--threads N`, else this key, else OMP_NUM_THREADS, else the CPUs the process may use (0 here: "

@@ -49,6 +49,17 @@ struct RunSpec {
   int threads = 0;
   long long divergence_every = 200;
   bool stop_when_empty = false;  // end the run once no free disk is left (scenes with discrete elements)
+  // Adaptive LB step (sim/step_control.hpp): dt_LB = n dt_unit with an integer n <= the scene's own;
+  // dt_unit = dt_DE in coupled scenes, the scene's step / dt_divisions in fluid-only ones.
+  double max_mach = 0;           // bound on u/C (paper: M = v_max / C); 0: unset, the fixed step
+  long long mach_every = 10;     // LB steps between two looks at u/C
+  long long dt_divisions = 10;   // fluid-only scenes: the scene's step is n_max = dt_divisions units
+  struct StepChange {
+    double time;  // s: from the first step at or after it
+    long long n;  // the LB step in units of dt_unit
+  };
+  std::vector<StepChange> step_changes;  // an imposed schedule instead of max_mach (verification)
+  bool adaptive() const { return max_mach > 0 || !step_changes.empty(); }
 };
 
 struct OutputSpec {

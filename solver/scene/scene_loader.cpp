@@ -167,6 +167,33 @@ void check_pressure_levels(TomlReader& r, const Scene& sc) {
     }
 }
 
+// The adaptive LB step: a Mach bound, or an imposed schedule of step changes (not both).
+void read_step_control(TomlReader& r, RunSpec& run) {
+  if (auto m = r.number("run.max_mach")) {
+    run.max_mach = *m;
+    r.require(*m > 0 && *m < 1, "run.max_mach", "must be in (0, 1): a bound on u/C (got " + fmt(*m) + ")");
+  }
+  run.mach_every = r.integer("run.mach_every", 10);
+  r.require(run.mach_every >= 1, "run.mach_every", "must be >= 1");
+  run.dt_divisions = r.integer("run.dt_divisions", 10);
+  r.require(run.dt_divisions >= 1 && run.dt_divisions <= 1000000, "run.dt_divisions", "must be in [1, 1e6]");
+  const std::size_t nc = r.table_count("run.step_changes");
+  for (std::size_t k = 0; k < nc; ++k) {
+    const std::string b = "run.step_changes." + std::to_string(k);
+    auto t = r.number(b + ".time");
+    auto n = r.integer(b + ".n");
+    if (!t) r.fail(b + ".time", "missing (required)");
+    if (!n) r.fail(b + ".n", "missing (required)");
+    r.require(*t >= 0, b + ".time", "must be >= 0 (got " + fmt(*t) + ")");
+    r.require(*n >= 1, b + ".n", "must be >= 1 (got " + std::to_string(*n) + ")");
+    r.require(run.step_changes.empty() || *t > run.step_changes.back().time, b + ".time",
+              "must be later than the change before it");
+    run.step_changes.push_back({*t, *n});
+  }
+  if (run.max_mach > 0 && nc > 0)
+    r.fail("run.step_changes", "give run.max_mach (an adaptive step) or run.step_changes (an imposed one), not both");
+}
+
 void read_run(TomlReader& r, RunSpec& run) {
   const int given = int(r.has("run.steps")) + int(r.has("run.time")) + int(r.has("run.steady_tol"));
   if (given != 1) r.fail("run.steps", "give exactly one of run.steps, run.time, run.steady_tol (got " + std::to_string(given) + ")");
@@ -193,6 +220,7 @@ void read_run(TomlReader& r, RunSpec& run) {
   run.divergence_every = r.integer("run.divergence_every", 200);
   r.require(run.divergence_every >= 1, "run.divergence_every", "must be >= 1");
   run.stop_when_empty = r.boolean("run.stop_when_empty", false);
+  read_step_control(r, run);
 }
 
 void read_output(TomlReader& r, OutputSpec& o) {
@@ -266,6 +294,9 @@ Scene load_scene_table(toml::table root, const std::string& file, const std::vec
     r.require(sc.run.mode != RunSpec::Mode::Steady, "run.steady_tol", "a DEM-only scene has no steady-state test; give run.steps or run.time");
   if (!sc.dem.present)
     r.require(!sc.run.stop_when_empty, "run.stop_when_empty", "the scene has no [dem] table: no disk can leave it");
+  if (!sc.has_fluid && sc.run.adaptive())
+    r.fail(sc.run.max_mach > 0 ? "run.max_mach" : "run.step_changes",
+           "a DEM-only scene has no LB step to adapt (the DE step is dem.dt)");
   read_output(r, sc.output);
   r.finish();
   sc.resolved = r.resolved();

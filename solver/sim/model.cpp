@@ -51,6 +51,85 @@ Model::Model(const scene::Scene& sc, int threads) : scene_(sc) {
   } else if (engine_) {
     dt_ = dt_dem_;
   }
+  if (fluid_ && sc.run.adaptive()) build_step_control();
+}
+
+// The adaptive LB step: dt_unit = dt_DE (coupled: the scene's step is n_max = coupling.substeps DE
+// steps, paper 2.3) or the scene's step / run.dt_divisions (fluid only).
+void Model::build_step_control() {
+  const long long n_max = coupler_ ? coupler_->options().substeps : scene_.run.dt_divisions;
+  unit_dt_ = coupler_ ? coupler_->dt_dem() : dt_ / double(n_max);
+  for (std::size_t k = 0; k < scene_.run.step_changes.size(); ++k)
+    if (scene_.run.step_changes[k].n > n_max)
+      throw scene::SceneError(scene_.file, "run.step_changes." + std::to_string(k) + ".n",
+                              "the LB step can be at most the scene's own, " + std::to_string(n_max) + " units (" +
+                                  (coupler_ ? "coupling.substeps DE steps" : "run.dt_divisions") + "), got " +
+                                  std::to_string(scene_.run.step_changes[k].n));
+  uc_built_ = std::make_unique<units::UnitConverter>(*uc_);
+  control_ = std::make_unique<StepControl>(scene_.run, n_max, unit_dt_);
+  adapt_step();  // the schedule's change at t = 0, or a first look at the initial state
+}
+
+const std::int32_t* Model::fluid_skip() const {
+  return coupler_ ? coupler_->solid_map().owners().data() : nullptr;
+}
+
+bool Model::reached_time(double t) const {
+  if (!control_) return steps_ >= std::llround(t / dt_);
+  return ticks_ >= std::llround(t / unit_dt_);
+}
+
+void Model::set_step_parameters(long long n) {
+  const double scale = double(n) / double(control_->n_max());
+  *uc_ = uc_built_->rescaled(scale);
+  dt_ = uc_->dt();
+  fluid_->set_time_scale(scale, fluid_->sweep().with_lambda(uc_->lambda()));
+  if (coupler_) coupler_->set_substeps(long(n));
+}
+
+void Model::set_lb_step(long long n) {
+  if (!control_) throw std::logic_error("Model::set_lb_step: the scene has a fixed LB step");
+  if (n < 1 || n > control_->n_max()) throw std::invalid_argument("Model::set_lb_step: n out of [1, n_max]");
+  if (n == control_->n()) return;
+  const double s = double(n) / double(control_->n());  // dt' / dt
+  const double scale = double(n) / double(control_->n_max());
+  // Density deviations scale about 1 where a pressure side fixes the level (its p = 0 is rho = 1),
+  // about the mean density elsewhere (a closed or periodic box keeps its mass exactly).
+  bool pressure_side = false;
+  for (const auto& b : scene_.sides) pressure_side = pressure_side || b.type == scene::SideType::pressure;
+  const double rho_ref = pressure_side ? 1.0 : fluid_->mean_density(fluid_skip());
+  *uc_ = uc_built_->rescaled(scale);
+  dt_ = uc_->dt();
+  fluid_->rescale_time(s, scale, fluid_->sweep().with_lambda(uc_->lambda()), rho_ref, fluid_skip());
+  if (coupler_) coupler_->set_substeps(long(n));
+  control_->changed(n, steps_);
+}
+
+void Model::adapt_step() {
+  long long want = control_->n();
+  if (!control_->bounded()) {
+    want = control_->scheduled(time());
+  } else if (pending_n_ > 0) {
+    want = pending_n_;
+  } else if (control_->look_due(steps_)) {
+    const double mach = fluid_->max_speed(fluid_skip());  // u / C, lattice units
+    want = control_->after_look(mach, steps_);
+    if (control_->warn_now(mach))
+      std::fprintf(stderr,
+                   "lbde: warning: step %lld: u/C = %.3g above run.max_mach = %.3g at the smallest LB step (n = 1, "
+                   "dt = %.6g s): the bound cannot be held (recorded in summary.json adaptive_step)\n",
+                   steps_, mach, scene_.run.max_mach, unit_dt_);
+  }
+  if (want == control_->n()) {
+    pending_n_ = 0;
+    return;
+  }
+  if (fluid_->swapped()) {  // the AA pattern's swapped layout: change after the next (odd) sweep
+    pending_n_ = want;
+    return;
+  }
+  pending_n_ = 0;
+  set_lb_step(want);
 }
 
 void Model::build_engine(int threads) {
@@ -173,7 +252,9 @@ void Model::step() {
   else
     engine_->step(dt_dem_, scene_.dem.force_dt);
   ++steps_;
+  if (control_) ticks_ += control_->n();
   if (engine_ && !scene_.dem.sinks.empty()) apply_sinks();
+  if (control_) adapt_step();
 }
 
 }  // namespace lbde::sim

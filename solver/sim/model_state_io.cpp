@@ -24,6 +24,10 @@ void Model::save_state(std::ostream& out) const {
   w.put(steps_);
   w.vec(removals_);
   w.put(removed_mass_);
+  if (control_) {  // adaptive LB step: the step's units, then the fluid's populations in them
+    control_->save_state(w);
+    w.put(ticks_), w.put(pending_n_);
+  }
   if (fluid_) fluid_->save_state(out);
   if (engine_) engine_->save_state(out);
   if (coupler_) coupler_->save_state(out);
@@ -39,6 +43,13 @@ void Model::load_state(std::istream& in) {
   const auto steps = r.get<long long>("the step count");
   auto removals = r.vec<Removal>("the removals");
   const auto removed_mass = r.get<double>("the removed mass");
+  if (control_) {
+    control_->load_state(r);
+    ticks_ = r.get<long long>("the adaptive step's units"), pending_n_ = r.get<long long>("the adaptive step's units");
+    if (control_->n() < 1 || control_->n() > control_->n_max())
+      throw std::runtime_error("the checkpoint's LB step is outside this scene's [1, n_max]");
+    set_step_parameters(control_->n());
+  }
   if (fluid_) fluid_->load_state(in);
   if (engine_) engine_->load_state(in);
   if (coupler_) coupler_->load_state(in);

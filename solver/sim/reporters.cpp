@@ -102,6 +102,8 @@ TimeSeriesReporter::TimeSeriesReporter(const std::string& path, long long every,
     for (const char* c : {"hydro_fx_total", "hydro_fy_total", "mass_covered", "mass_uncovered"}) cols.push_back(c);
   if (model.engine() && !model.scene().dem.sinks.empty())
     for (const char* c : {"removed_count", "removed_mass"}) cols.push_back(c);
+  if (model.step_control())  // adaptive LB step: the step [s], its units n and lambda+
+    for (const char* c : {"dt_lb", "lb_substeps", "lambda"}) cols.push_back(c);
   csv_ = std::make_unique<io::TimeSeriesCsv>(path, cols, mode);
 }
 
@@ -132,6 +134,8 @@ void TimeSeriesReporter::observe(const Model& model, bool last) {
   }
   if (model.engine() && !model.scene().dem.sinks.empty())
     row.insert(row.end(), {double(model.removals().size()), model.removed_mass()});
+  if (const StepControl* c = model.step_control())
+    row.insert(row.end(), {model.dt(), double(c->n()), model.units()->lambda()});
   csv_->row(row);
 }
 

@@ -1,6 +1,7 @@
 #include "sim/run_loop.hpp"
 
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -194,8 +195,16 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
   RunResult& res = st.res;
   if (st.main_done) return res;  // resumed in the output.mean_last phase
   long long target = run.steps;
-  if (run.mode == scene::RunSpec::Mode::Time) target = std::llround(run.time / model.dt());
+  // run.time: the step count it rounds to with a fixed step; with an adaptive one the steps are not
+  // known ahead, and the run ends at the first step that reaches the time (Model::reached_time).
+  const bool timed = run.mode == scene::RunSpec::Mode::Time && model.step_control();
+  if (run.mode == scene::RunSpec::Mode::Time) target = timed ? LLONG_MAX : std::llround(run.time / model.dt());
   if (run.mode == scene::RunSpec::Mode::Steady) target = run.max_steps;
+  auto done = [&] { return model.steps() >= target || (timed && model.reached_time(run.time)); };
+  // The steps the progress line counts to: the target, or (adaptive, run.time) the steps left at the current step.
+  auto total = [&] {
+    return timed ? model.steps() + std::max(0LL, std::llround((run.time - model.time()) / model.dt())) : target;
+  };
   const bool fluid = model.fluid() != nullptr;
   const long long check = run.mode == scene::RunSpec::Mode::Steady && fluid ? run.check_every : 0;
   const double cells = double(model.lattice_cells());
@@ -217,11 +226,11 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       st.prev2 = st.prev1;
       keep_previous(model, 0, check, st);
     }
-    for (auto& r : reporters) r->observe(model, target == 0);
+    for (auto& r : reporters) r->observe(model, done());
     st.started = true;
   }
   ProgressReport progress(opt, "");
-  while (model.steps() < target && !st.main_done) {
+  while (!done() && !st.main_done) {
     const auto ts = Clock::now();
     try {
       model.step();
@@ -242,7 +251,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     res.step_time_s += seconds_since(ts);
     if (opt.after_step) opt.after_step();
     const long long s = model.steps();
-    bool last = s == target;
+    bool last = done();
     if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);
     check_disks(model, res);  // every step: O(disks), negligible against the LB step
     if (model.emptied()) last = true;  // run.stop_when_empty: no free disk left, nothing can move any more
@@ -266,7 +275,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       for (auto& r : reporters) r->observe(model, true);
     }
     if (!last && progress.due())
-      progress.show(s, target, model.time(), double(s) / res.step_time_s,
+      progress.show(s, total(), model.time(), double(s) / res.step_time_s,
                     check ? "  residual " + std::to_string(res.residual) : "");
     if (last) break;
   }

@@ -50,7 +50,9 @@ void snapshot_into(const lb::Fluid& fluid, const units::UnitConverter& uc, const
 }
 
 io::FieldSnapshot snapshot(const Model& model) {
-  return snapshot(*model.fluid(), *model.units(), model.coupler());
+  io::FieldSnapshot s = snapshot(*model.fluid(), *model.units(), model.coupler());
+  s.time = model.time();  // the model's clock (with an adaptive step, not steps x the current dt)
+  return s;
 }
 
 void FieldMean::add(const Model& model) {

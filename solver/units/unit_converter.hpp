@@ -17,6 +17,17 @@ class UnitConverter {
     nu_lat_ = (lambda - 0.5) / 3.0;  // nu = (lambda - 1/2) C h / 3, paper section 2.2
     dt_ = nu_lat_ * h * h / nu;      // the same relation solved for dt with C = h/dt
   }
+  // The converter of the same fluid and lattice at `scale` times this one's LB step (an adaptive
+  // step, h and nu fixed): nu = (lambda - 1/2) h^2 / (3 dt) (paper 2.2) kept, so lambda - 1/2 and the
+  // lattice viscosity scale with the step. scale = 1 gives this converter's values bit for bit.
+  UnitConverter rescaled(double scale) const {
+    if (!(scale > 0) || !std::isfinite(scale)) throw std::invalid_argument("the LB step's scale must be > 0 and finite");
+    UnitConverter c = *this;
+    c.dt_ = dt_ * scale;
+    c.nu_lat_ = nu_lat_ * scale;
+    c.lambda_ = 0.5 + scale * (lambda_ - 0.5);
+    return c;
+  }
   double h() const { return h_; }
   double dt() const { return dt_; }
   double nu() const { return nu_; }

@@ -19,6 +19,11 @@ const std::vector<KeySpec>& key_registry() {
       {"fluid.nu", "float", "m^2/s", "required", "Kinematic viscosity."},
       {"fluid.rho0", "float", "kg/m^3", "1000", "Reference density (lattice density 1)."},
       {"fluid.velocity", "float[2]", "m/s", "[0, 0]", "Initial uniform fluid velocity."},
+      {"fluid.taylor_green", "float", "m/s", "0",
+       "Amplitude U of a Taylor-Green vortex added to the initial state, one cell of the vortex array across the "
+       "domain (a = 2 pi / lx, b = 2 pi / ly): u_x += U sin(a x) cos(b y), u_y += -U (a/b) cos(a x) sin(b y), "
+       "p += rho0 U^2 / 4 (cos(2 a x) + (a/b)^2 cos(2 b y)) (Taylor & Green 1937); on a doubly periodic domain an "
+       "exact Navier-Stokes solution decaying as exp(-nu (a^2 + b^2) t)."},
       {"fluid.velocity_wave", "float[2]", "m/s", "[0, 0]",
        "Amplitudes (A_x, A_y) of an initial sinusoidal velocity added to fluid.velocity, one wavelength "
        "across the domain: u_x += A_x sin(2 pi y / ly), u_y += A_y sin(2 pi x / lx) (a doubly periodic "

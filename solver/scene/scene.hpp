@@ -29,6 +29,7 @@ struct FluidSpec {
   double nu = 0, rho0 = 1000;  // m^2/s, kg/m^3
   Vec2 velocity{0, 0};         // m/s
   Vec2 velocity_wave{0, 0};    // m/s: u_x += A_x sin(2 pi y/ly), u_y += A_y sin(2 pi x/lx)
+  double taylor_green = 0;     // m/s: amplitude U of a Taylor-Green vortex added (0: none)
   double pressure = 0;         // Pa
   Vec2 pressure_gradient{0, 0};  // Pa/m
 };

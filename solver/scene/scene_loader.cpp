@@ -66,6 +66,7 @@ void read_fluid(TomlReader& r, FluidSpec& f) {
   r.require(f.rho0 > 0, "fluid.rho0", "must be > 0 (got " + fmt(f.rho0) + ")");
   f.velocity = r.vec2("fluid.velocity", {0, 0});
   f.velocity_wave = r.vec2("fluid.velocity_wave", {0, 0});
+  f.taylor_green = r.number("fluid.taylor_green", 0.0);
   f.pressure = r.number("fluid.pressure", 0.0);
   f.pressure_gradient = r.vec2("fluid.pressure_gradient", {0, 0});
 }

@@ -1,5 +1,6 @@
 #include "sim/fluid_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "lb/boundary_periodic.hpp"
@@ -30,7 +31,8 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
     }
   };
   consider(std::hypot(sc.fluid.velocity[0], sc.fluid.velocity[1]) +
-               std::hypot(sc.fluid.velocity_wave[0], sc.fluid.velocity_wave[1]), "fluid.velocity");
+               std::hypot(sc.fluid.velocity_wave[0], sc.fluid.velocity_wave[1]) +
+               std::abs(sc.fluid.taylor_green) * std::max(1.0, sc.domain.ly / sc.domain.lx), "fluid.velocity");
   const char* names[4] = {"left", "right", "bottom", "top"};
   for (int s = 0; s < 4; ++s) {
     const auto& b = sc.sides[s];
@@ -114,12 +116,20 @@ std::unique_ptr<lb::Fluid> make_fluid(const scene::Scene& sc, const units::UnitC
   const double ux0 = uc.velocity_to_lattice(fl.velocity[0]), uy0 = uc.velocity_to_lattice(fl.velocity[1]);
   const double ax = uc.velocity_to_lattice(fl.velocity_wave[0]), ay = uc.velocity_to_lattice(fl.velocity_wave[1]);
   const double two_pi = 2.0 * std::acos(-1.0);
+  const double tg = fl.taylor_green, tg_lat = uc.velocity_to_lattice(tg);
+  const double a = two_pi / sc.domain.lx, b = two_pi / sc.domain.ly;
   fluid->init_equilibrium([&](int i, int j, double& rho, double& ux, double& uy) {
     const double x = uc.length_to_si(i + 0.5), y = uc.length_to_si(j + 0.5);
-    rho = uc.pressure_to_density(fl.pressure + fl.pressure_gradient[0] * x + fl.pressure_gradient[1] * y);
+    double p = fl.pressure + fl.pressure_gradient[0] * x + fl.pressure_gradient[1] * y;
     // Shear wave u_x = A_x sin(k y): an exact Navier-Stokes solution decaying as exp(-nu k^2 t).
     ux = ux0 + ax * std::sin(two_pi * (j + 0.5) / ny);
     uy = uy0 + ay * std::sin(two_pi * (i + 0.5) / nx);
+    if (tg != 0.0) {  // Taylor & Green (1937): u = U (sin ax cos by, -(a/b) cos ax sin by)
+      ux += tg_lat * std::sin(a * x) * std::cos(b * y);
+      uy -= tg_lat * (a / b) * std::cos(a * x) * std::sin(b * y);
+      p += 0.25 * fl.rho0 * tg * tg * (std::cos(2 * a * x) + (a / b) * (a / b) * std::cos(2 * b * y));  // balances u.grad u
+    }
+    rho = uc.pressure_to_density(p);
   });
   return fluid;
 }

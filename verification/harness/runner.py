@@ -60,6 +60,8 @@ def toml_literal(value) -> str:
         return json.dumps(value)  # a JSON string is a valid TOML basic string
     if isinstance(value, (list, tuple)):
         return "[" + ",".join(toml_literal(v) for v in value) + "]"
+    if isinstance(value, dict):  # an inline table (an array of them: an array of tables)
+        return "{" + ", ".join(f"{k} = {toml_literal(v)}" for k, v in value.items()) + "}"
     raise TypeError(f"cannot write {type(value).__name__} as a TOML literal")
 
 

@@ -2,8 +2,9 @@
 """Stability on hard cases: BGK/TRT stability maps, hard-case refusals, divergence-scan cost.
 
 Physics and scenes
-    1. Stability maps over (lambda, Ma), Ma = u_max / c_s, c_s = 1/sqrt(3) (lattice units), for BGK and
-       TRT (magic Lambda = 3/16), each cell run for a fixed number of steps:
+    1. Stability maps over (lambda, Ma), Ma = u_max / c_s, c_s = 1/sqrt(3) (lattice units), for BGK,
+       TRT (magic Lambda = 3/16) and the HET's TRT (Lambda = 0.36, kept while run.max_mach lowers
+       lambda+ towards 1/2), each cell run for a fixed number of steps:
        (a) shear_wave.toml: a doubly periodic shear wave advected across its crests, on 32 x 32
            nodes, initial u_x = A sin(k y), u_y = U0 (fluid.velocity_wave, fluid.velocity), k = 2 pi/L,
            an exact Navier-Stokes solution:

@@ -14,15 +14,16 @@ import numpy as np
 from harness import figures, report, runner
 from harness import thresholds as th
 
-from .common import CS, DISK, HERE, OPS, SHEAR, fields, run_raw
+from .common import CS, DISK, HERE, OP_SETS, OPS, SHEAR, fields, run_raw
 
 LAMBDAS = {"gate": [0.501, 0.55, 0.6, 0.8, 1.0, 2.0],
            "full": [0.5001, 0.501, 0.51, 0.55, 0.6, 0.8, 1.0, 1.5, 2.0]}
-MACHS = {"gate": [0.01, 0.1, 0.4], "full": [0.01, 0.05, 0.1, 0.2, 0.3, 0.4]}
+MACHS = {"gate": [0.01, 0.1, 0.2, 0.4], "full": [0.01, 0.05, 0.1, 0.2, 0.3, 0.4]}  # 0.2: the HET's bound u/C = 0.1 is Ma = 0.17
 SHEAR_STEPS = 8000
 SHEAR_FRACTION = 0.25      # A / u_max: the wave amplitude; the advection U0 = sqrt(u_max^2 - A^2)
 SEED_DRHO = 1e-5           # sawtooth density seed along x
 DISK_N = 10                # D / h of the disk map
+HET_LAMBDAS_REACHED = (0.55, 0.6)  # lambda+ of the Mach-bounded HET's smallest steps (issue 27)
 DISK_STEPS = {"gate": 2000, "full": 3000}
 
 # --- thresholds, next to the reference they check ----------------------------------------------
@@ -55,7 +56,7 @@ def shear_cell(case, model, lam, ma, scene):
     e_fold = max(1, min(steps, int(round(1.0 / (nu * k * k * dt)))))  # steps to one e-folding of the decay
     rho0 = scene["fluid"]["rho0"]
     dp = rho0 * C * C / 3.0 * SEED_DRHO      # seed: sawtooth of SEED_DRHO in lattice density along x
-    sets = {"collision.model": model, "collision.lambda": lam, "fluid.velocity": [0.0, U0],
+    sets = {**OP_SETS[model], "collision.lambda": lam, "fluid.velocity": [0.0, U0],
             "fluid.velocity_wave": [A, 0.0], "output.fields_csv_every": e_fold,
             "fluid.pressure": -0.5 * dp, "fluid.pressure_gradient": [dp / scene["domain"]["lx"], 0.0]}
     raw = run_raw(case.lbde, SHEAR, case.work / "shear" / f"{model}_l{lam}_m{ma}", sets)
@@ -89,7 +90,7 @@ def disk_cell(case, model, lam, ma, scene, steps):
     H, D = scene["domain"]["ly"], 2.0 * scene["particles"][0]["radius"]
     u_mean = 2.0 * um / 3.0
     G = 12.0 * scene["fluid"]["rho0"] * nu * u_mean / (H * H)   # Poiseuille pressure gradient
-    sets = {"domain.nx": 22 * DISK_N, "collision.model": model, "collision.lambda": lam, "fluid.nu": nu,
+    sets = {"domain.nx": 22 * DISK_N, **OP_SETS[model], "collision.lambda": lam, "fluid.nu": nu,
             "boundary.right.pressure": 0.0, "fluid.pressure": G * scene["domain"]["lx"],
             "fluid.pressure_gradient": [-G, 0.0], "run.steps": steps, "output.forces_every": 100,
             "output.monitor_every": 100}
@@ -129,6 +130,16 @@ def bracket(point_lam, point_ma, lams, machs):
     return lg, mg
 
 
+def trt_map(lam, magic):
+    """The map of a TRT operator: its own Lambda's where the maps have one (3/16, the HET's 0.36); BGK's where
+    Lambda = (lambda - 1/2)^2 (TRT is then BGK); else the Lambda = 3/16 map."""
+    if abs(magic - OP_SETS["trt_het"]["collision.magic"]) < 1e-9:
+        return "trt_het"
+    if abs(magic - (lam - 0.5) ** 2) < 1e-9:
+        return "bgk"
+    return "trt"
+
+
 def operating_points(lbde):
     """(label, model, lambda, Ma = u/c_s) of the project's scenes with a fluid (lbde info), plus the HET."""
     pts = []
@@ -142,9 +153,12 @@ def operating_points(lbde):
         model = lam = mach = None
         for ln in proc.stdout.splitlines():
             if ln.startswith("collision"):
-                part = ln.split(None, 1)[1]                      # "bgk, lambda = 1.1"
+                part = ln.split(None, 1)[1]            # "bgk, lambda = 1.1" or "trt, lambda = 0.8, magic = 0.09, ..."
                 model = part.split(",")[0].strip()
-                lam = float(part.split("=")[1])
+                lam = float(part.split("lambda =")[1].split(",")[0])
+                if model == "trt":
+                    magic = float(part.split("magic =")[1].split(",")[0])
+                    model = trt_map(lam, magic)
             if ln.startswith("Mach u_ref/C"):
                 mach = float(ln.split()[2])
         del info
@@ -163,7 +177,16 @@ def operating_points(lbde):
     d_h = 0.2 * l / 3.0
     u = dP / (2.0 * l / 3.0) * d_h * d_h / (8.0 * rho * nu)
     C = 3.0 * nu / ((lam - 0.5) * h)
-    pts.append(("HET (hole Poiseuille estimate)", het["collision"]["model"], lam, u / C * math.sqrt(3.0)))
+    col = het["collision"]
+    op = trt_map(lam, col.get("magic", 3.0 / 16.0)) if col["model"] == "trt" else col["model"]
+    pts.append(("HET at its scene step (hole Poiseuille estimate)", op, lam, u / C * math.sqrt(3.0)))
+    # Under run.max_mach the step falls as the hole opens and lambda+ with it, at u/C up to the bound:
+    # the lambda+ the issue names as reached (0.55-0.6) at the bound itself.
+    bound = het.get("run", {}).get("max_mach")
+    if bound:
+        for lp in HET_LAMBDAS_REACHED:
+            pts.append((f"HET under run.max_mach = {bound:g}: lambda+ = {lp:g}, u/C = {bound:g}", op, lp,
+                        bound * math.sqrt(3.0)))
     return pts
 
 
@@ -273,7 +296,7 @@ def study(case):
                                                              for k, v in c["detail"].items())) for c in checks]})
     for scene_name, cap in (("shear", "advected shear wave (32 x 32 nodes, %d steps)" % SHEAR_STEPS),
                             ("disk", "Schaefer-Turek disk, D/h = %d (%d steps)" % (DISK_N, DISK_STEPS[mode]))):
-        fig, axes = figures.plt.subplots(1, 2, figsize=(12.5, 4.8))
+        fig, axes = figures.plt.subplots(1, len(OPS), figsize=(6.25 * len(OPS), 4.8))
         for ax, (model, label) in zip(axes, OPS):
             im = heatmap(ax, maps[(scene_name, model)], lams, machs, f"{label}: {cap}",
                          value_key="error" if scene_name == "shear" else None, label_re=scene_name == "disk")
@@ -316,7 +339,9 @@ def study(case):
         "initial layer of a few steps, small against the e-folding time at which the error is taken.",
         "collision.lambda has no default: every scene must give it (scene_loader.cpp: required). The operating points "
         "checked are those of every verification scene with a fluid (lbde info: its u_ref estimate, times sqrt(3) "
-        "for Ma = u/c_s), disk_drag at N = 40 and 80 (lambda 0.6, 0.7, u = 0.025) and the HET at lambda = 1.1. For "
+        "for Ma = u/c_s), disk_drag at N = 40 and 80 (lambda 0.6, 0.7, u = 0.025) and the HET at lambda = 1.1, and the HET under its "
+        "Mach bound run.max_mach = 0.1 at the smallest steps it reaches (lambda+ = 0.55 and 0.6 at u/C = 0.1, Ma = "
+        "0.17: the harder corner is the Ma = 0.2 row) in the map of its own operator (TRT, Lambda = 0.36). For "
         "the HET, lbde info's estimate (an empty channel of height ly: u/C = 0.83, Ma = 1.44) does not describe the "
         "flow, which goes through the drilled hole; the case uses the Poiseuille estimate of the hole instead "
         "(see the operating-point table).",
@@ -326,5 +351,5 @@ def study(case):
               "shear wave": f"32 x 32 nodes, doubly periodic, A = {SHEAR_FRACTION} u_max, U0 = sqrt(u_max^2 - A^2), "
                             f"{SHEAR_STEPS} steps, error at one e-folding, seed {SEED_DRHO:g}",
               "disk map": f"D/h = {DISK_N} (220 x 41 nodes), {DISK_STEPS[mode]} steps, simple bounce-back",
-              "TRT magic Lambda": 3.0 / 16.0,
+              "TRT magic Lambda": "3/16 (TRT); 0.36 (TRT, the HET's: (1.1 - 1/2)^2)",
     })

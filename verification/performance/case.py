@@ -60,7 +60,7 @@ from harness import baseline as bl  # noqa: E402
 from harness import Case  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
-from performance import coupled, figures, kernels, user_runs  # noqa: E402
+from performance import coupled, figures, kernels, mach_cost, user_runs  # noqa: E402
 from performance.bench import run_bench  # noqa: E402
 from performance.notes import parameters_and_notes  # noqa: E402
 from performance.user_tables import user_tables  # noqa: E402
@@ -97,6 +97,10 @@ def body(case):
     user_variants, user_targets = user_tables(user_runs.measure(str(case.lbde), case.work / "user_runs", case.mode))
     variants += user_variants
     targets += user_targets
+    variants.append({"name": "The Mach bound's cost: the HET scene (run.max_mach = 0.1) and today's fixed step, two "
+                             "`lbde run --threads 1` side by side over the same simulated time (mach_cost.py; goal of "
+                             "issue 27: core-seconds at most 2 x the fixed step's)",
+                     "rows": mach_cost.measure(str(case.lbde), case.work / "mach_cost", case.mode)})
     if smoke:
         for r in targets:
             r["target"] += " [smoke sizes: not the target's conditions]"

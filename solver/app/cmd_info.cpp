@@ -48,7 +48,7 @@ int cmd_info(const CliArgs& args) {
               sim::format_bytes(have.bytes).c_str(), have.from.c_str());
   for (const auto& [what, bytes] : need.parts) std::printf("  %-30s %s\n", what.c_str(), sim::format_bytes(bytes).c_str());
   if (!model->fluid()) return kOk;
-  const auto& uc = *model->units();
+  const auto& uc = *model->scene_units();  // the scene's own step (an adaptive one starts there)
   const auto p = sim::lattice_params(sc, uc);
   std::printf("lattice          %d x %d nodes (%zu)\n", p.nx, p.ny, std::size_t(p.nx) * p.ny);
   std::printf("h                %.6g m\n", p.h);
@@ -61,6 +61,13 @@ int cmd_info(const CliArgs& args) {
   std::printf("u_ref            %.6g m/s (%s)\n", p.u_ref, p.u_ref_from.empty() ? "no velocity scale" : p.u_ref_from.c_str());
   std::printf("Mach u_ref/C     %.4g%s\n", p.mach, p.mach > 0.1 ? "  (above 0.1: compressibility error > 1%)" : "");
   std::printf("Reynolds u_ref L/nu  %.4g (L = %.6g m: %s)\n", p.reynolds, p.reynolds_length, p.reynolds_length_from.c_str());
+  if (const auto* c = model->step_control()) {
+    const double n = double(c->n_max());
+    char rule[64];
+    std::snprintf(rule, sizeof rule, c->bounded() ? "u/C <= %g" : "run.step_changes", sc.run.max_mach);
+    std::printf("adaptive step    %s: dt = n x %.6g s, n in [1, %lld] (lambda+ from %.6g to %.6g)\n", rule,
+                model->unit_dt(), c->n_max(), 0.5 + (p.tau - 0.5) / n, p.tau);
+  }
   const char* names[4] = {"left", "right", "bottom", "top"};
   for (int s = 0; s < 4; ++s) std::printf("boundary %-7s %s\n", names[s], scene::name(sc.sides[s].type));
   return kOk;

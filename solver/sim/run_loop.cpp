@@ -133,6 +133,13 @@ void keep_previous(const Model& model, long long s, long long check, LoopState& 
   model.fluid()->fields(st.prev1);
 }
 
+// Steady runs with an adaptive step: after a change of the LB step by s = dt'/dt the kept fields are in
+// the old step's lattice units; their velocities x s (u_lattice = u dt / h) compare with the new ones.
+void rescale_kept(LoopState& st, double s) {
+  for (auto* m : {&st.before, &st.prev1, &st.prev2})
+    for (std::size_t c = 0; c < m->ux.size(); ++c) m->ux[c] *= s, m->uy[c] *= s;
+}
+
 // When the next checkpoint is due: every `every` steps, or `seconds` of wall time after the last one.
 class CheckpointClock {
  public:
@@ -230,6 +237,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     st.started = true;
   }
   ProgressReport progress(opt, "");
+  double dt_before = model.dt();  // a change of the LB step (adaptive runs) rescales the steady check's fields
   while (!done() && !st.main_done) {
     const auto ts = Clock::now();
     try {
@@ -250,6 +258,8 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     }
     res.step_time_s += seconds_since(ts);
     if (opt.after_step) opt.after_step();
+    if (check && model.dt() != dt_before) rescale_kept(st, model.dt() / dt_before);
+    dt_before = model.dt();
     const long long s = model.steps();
     bool last = done();
     if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);

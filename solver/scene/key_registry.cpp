@@ -141,7 +141,7 @@ const std::vector<KeySpec>& key_registry() {
        "an integer n, dt_unit = dt_DE with discrete elements (the DE step is fixed) or the scene's step / "
        "run.dt_divisions without; n starts at the scene's own (from collision.lambda) and is never above it, "
        "is lowered when u/C passes 0.95 x the bound (to about 0.85 x the bound) and raised again when the flow "
-       "slows (to about 0.8 x the bound, not within 10 looks of a lowering). At each change the state is "
+       "slows (to about 0.8 x the bound, not within 10 looks of a lowering); 0: no bound (as unset). At each change the state is "
        "carried into the new units exactly (h and nu fixed; lambda+ - 1/2 scales with the step; with TRT the "
        "magic parameter stays, so the walls do not move). Unset: the fixed step, bitwise as without the key. "
        "One warning when the bound cannot be held at n = 1; timeseries.csv gains dt_lb, lb_substeps and "

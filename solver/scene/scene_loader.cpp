@@ -172,7 +172,7 @@ void check_pressure_levels(TomlReader& r, const Scene& sc) {
 void read_step_control(TomlReader& r, RunSpec& run) {
   if (auto m = r.number("run.max_mach")) {
     run.max_mach = *m;
-    r.require(*m > 0 && *m < 1, "run.max_mach", "must be in (0, 1): a bound on u/C (got " + fmt(*m) + ")");
+    r.require(*m >= 0 && *m < 1, "run.max_mach", "must be in [0, 1): a bound on u/C, or 0 for none (got " + fmt(*m) + ")");
   }
   run.mach_every = r.integer("run.mach_every", 10);
   r.require(run.mach_every >= 1, "run.mach_every", "must be >= 1");

@@ -77,6 +77,21 @@ CASES = [
     ("acceleration_inf", [("acceleration = [1.0e-3, 0.0]", "acceleration = [inf, 0.0]")], "key 'force.acceleration': must be finite"),
     ("stop_when_empty_without_dem", [("steps = 5", "steps = 5\nstop_when_empty = true")],
      "key 'run.stop_when_empty': the scene has no [dem] table"),
+    # the adaptive LB step
+    ("max_mach_above_one", [("steps = 5", "steps = 5\nmax_mach = 1.5")], "key 'run.max_mach': must be in [0, 1)"),
+    ("max_mach_negative", [("steps = 5", "steps = 5\nmax_mach = -0.1")], "key 'run.max_mach': must be in [0, 1)"),
+    ("mach_every_zero", [("steps = 5", "steps = 5\nmax_mach = 0.1\nmach_every = 0")], "key 'run.mach_every': must be >= 1"),
+    ("dt_divisions_zero", [("steps = 5", "steps = 5\ndt_divisions = 0")], "key 'run.dt_divisions': must be in [1, 1e6]"),
+    ("bound_and_schedule", [("steps = 5", "steps = 5\nmax_mach = 0.1\nstep_changes = [{time = 0.0, n = 1}]")],
+     "key 'run.step_changes': give run.max_mach (an adaptive step) or run.step_changes"),
+    ("step_change_n_zero", [("steps = 5", "steps = 5\nstep_changes = [{time = 0.0, n = 0}]")],
+     "key 'run.step_changes.0.n': must be >= 1"),
+    ("step_change_no_time", [("steps = 5", "steps = 5\nstep_changes = [{n = 1}]")],
+     "key 'run.step_changes.0.time': missing"),
+    ("step_changes_out_of_order", [("steps = 5", "steps = 5\nstep_changes = [{time = 1.0, n = 1}, {time = 0.5, n = 2}]")],
+     "key 'run.step_changes.1.time': must be later than the change before it"),
+    ("step_change_above_scene_step", [("steps = 5", "steps = 5\ndt_divisions = 4\nstep_changes = [{time = 0.0, n = 5}]")],
+     "key 'run.step_changes.0.n': the LB step can be at most the scene's own, 4 units"),
 ]
 
 

@@ -102,7 +102,7 @@ void Model::set_lb_step(long long n) {
   dt_ = uc_->dt();
   fluid_->rescale_time(s, scale, fluid_->sweep().with_lambda(uc_->lambda()), rho_ref, fluid_skip());
   if (coupler_) coupler_->set_substeps(long(n));
-  control_->changed(n, steps_);
+  control_->changed(n);
 }
 
 void Model::adapt_step() {
@@ -113,7 +113,7 @@ void Model::adapt_step() {
     want = pending_n_;
   } else if (control_->look_due(steps_)) {
     const double mach = fluid_->max_speed(fluid_skip());  // u / C, lattice units
-    want = control_->after_look(mach, steps_);
+    want = control_->after_look(mach);
     if (control_->warn_now(mach))
       std::fprintf(stderr,
                    "lbde: warning: step %lld: u/C = %.3g above run.max_mach = %.3g at the smallest LB step (n = 1, "

@@ -9,8 +9,7 @@ StepControl::StepControl(const scene::RunSpec& run, long long n_max, double unit
     : bound_(run.max_mach), every_(run.mach_every), schedule_(run.step_changes), unit_dt_(unit_dt), n_max_(n_max),
       n_(n_max), n_min_(n_max) {}
 
-long long StepControl::after_look(double mach, long long step) {
-  (void)step;
+long long StepControl::after_look(double mach) {
   ++looks_;
   if (!std::isfinite(mach)) return n_;  // the divergence scan reports it
   mach_max_ = std::max(mach_max_, mach);
@@ -38,8 +37,7 @@ long long StepControl::scheduled(double t) const {
   return n;
 }
 
-void StepControl::changed(long long n, long long step) {
-  (void)step;
+void StepControl::changed(long long n) {
   if (n == n_) return;
   n_ = n;
   ++changes_;

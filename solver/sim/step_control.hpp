@@ -31,12 +31,12 @@ class StepControl {
   bool bounded() const { return bound_ > 0; }
   // Whether u/C is to be looked at after step `step`.
   bool look_due(long long step) const { return bound_ > 0 && step % every_ == 0; }
-  // The n from the next step on, after a look at u/C = `mach` (with the current n) at step `step`.
-  long long after_look(double mach, long long step);
+  // The n from the next step on, after a look at u/C = `mach` (with the current n).
+  long long after_look(double mach);
   // Imposed schedule: the n for the step that starts at time `t` [s] (the current n when no change is due).
   long long scheduled(double t) const;
-  // Records that n became `n` at step `step` (every change goes through here).
-  void changed(long long n, long long step);
+  // Records that n became `n` (every change goes through here).
+  void changed(long long n);
   // The bound could not be held at n = 1 (the first time only: the caller warns).
   bool warn_now(double mach);
 

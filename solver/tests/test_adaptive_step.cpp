@@ -86,27 +86,27 @@ scene::RunSpec bounded(double bound) {
 TEST(AdaptiveStep, ControlLowersAboveTheBoundAndWaitsBeforeRaising) {
   sim::StepControl c(bounded(0.1), 20, 1e-4);
   EXPECT_EQ(c.n(), 20);
-  EXPECT_EQ(c.after_look(0.09, 1), 20);  // below 0.95 B: kept (and n is already n_max)
+  EXPECT_EQ(c.after_look(0.09), 20);  // below 0.95 B: kept (and n is already n_max)
   // 0.2 > 0.95 B: to floor(20 x 0.085 / 0.2) = 8, where M becomes 0.08
-  const long long n = c.after_look(0.2, 2);
+  const long long n = c.after_look(0.2);
   EXPECT_EQ(n, 8);
-  c.changed(n, 2);
+  c.changed(n);
   // Slow flow right after a lowering: no raise within kLockLooks looks.
-  for (int k = 0; k < sim::StepControl::kLockLooks; ++k) EXPECT_EQ(c.after_look(0.02, 3 + k), 8);
+  for (int k = 0; k < sim::StepControl::kLockLooks; ++k) EXPECT_EQ(c.after_look(0.02), 8);
   // Then up to floor(8 x 0.08 / 0.02) = 32, capped at 20.
-  EXPECT_EQ(c.after_look(0.02, 20), 20);
+  EXPECT_EQ(c.after_look(0.02), 20);
   // Just above 0.95 B lowers by at least one.
-  c.changed(20, 20);
-  EXPECT_EQ(c.after_look(0.0951, 21), 17);  // floor(20 x 0.085 / 0.0951) = 17
+  c.changed(20);
+  EXPECT_EQ(c.after_look(0.0951), 17);  // floor(20 x 0.085 / 0.0951) = 17
   EXPECT_EQ(c.changes(), 2);
   EXPECT_EQ(c.n_min_seen(), 8);
 }
 
 TEST(AdaptiveStep, ControlWarnsOnceAtTheSmallestStep) {
   sim::StepControl c(bounded(0.1), 4, 1e-4);
-  c.changed(c.after_look(1.0, 1), 1);
+  c.changed(c.after_look(1.0));
   EXPECT_EQ(c.n(), 1);
-  EXPECT_EQ(c.after_look(0.5, 2), 1);
+  EXPECT_EQ(c.after_look(0.5), 1);
   EXPECT_TRUE(c.warn_now(0.5));
   EXPECT_FALSE(c.warn_now(0.5));
   EXPECT_EQ(c.looks_over_bound(), 2);

@@ -9,12 +9,23 @@ add_test(NAME validation.het.smoke
 set_tests_properties(validation.het.smoke PROPERTIES LABELS validation ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1"
   TIMEOUT 600)
 
-# The workflow's cluster code path (the shipped Slurm profile with a local stand-in for sbatch and
-# sacct) and the resume of a killed run from its checkpoint.
+# The workflow's cluster code path (the shipped Slurm profile with a local stand-in for Slurm: the
+# job-state sources a one-node cluster cannot show) and the resume of a killed run from its checkpoint.
 add_test(NAME validation.het.workflow
-  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests)
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests
+          --ignore=${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests/test_real_slurm.py)
 set_tests_properties(validation.het.workflow PROPERTIES LABELS validation
   ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1;LBDE=$<TARGET_FILE:lbde>" TIMEOUT 900)
+
+# The campaign on a real one-node Slurm started by the test (Debian's munge, slurmctld, slurmd): the
+# README's command, and a run cancelled, slurmd restarted, Snakemake killed. Without root or the
+# packages pytest skips it with the reason, and ctest reports it skipped (never passed).
+add_test(NAME validation.het.slurm
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -s -p no:cacheprovider
+          ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests/test_real_slurm.py)
+set_tests_properties(validation.het.slurm PROPERTIES LABELS validation
+  ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1;LBDE=$<TARGET_FILE:lbde>" TIMEOUT 900
+  SKIP_REGULAR_EXPRESSION "SKIPPED \\[[0-9]+\\] .*no real Slurm")
 
 # The HET analysis chain (diameter, rate, least-squares fits, Bonelli-Brivois synthetic series to 1e-6) and the
 # ensemble statistics (bootstrap intervals, censoring, verdicts).

@@ -48,8 +48,9 @@ def snakemake_cmd(lbde: str, work: Path, reports: Path, mode: str, cores: int, p
                        "--rerun-incomplete", "--rerun-triggers", "mtime", "params", "input", "--keep-going",
                        "--forcerun", "report",  # the report anew every time (it states the campaign's time)
                        "--quiet", "rules"]
-    if profile:  # jobs at once: the profile's, unless --cores was given
-        cmd += ["--profile", str(profile)] + (["--jobs", str(cores)] if jobs_given else [])
+    if profile:  # jobs at once: the profile's, unless --cores was given; absolute: Snakemake resolves
+        # the profile's scripts against the profile's path, and runs them in the campaign's folder
+        cmd += ["--profile", str(Path(profile).resolve())] + (["--jobs", str(cores)] if jobs_given else [])
     else:
         cmd += ["--cores", str(cores)]
     return cmd
@@ -96,11 +97,12 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
     return proc.returncode
 
 
-def smoke(lbde: str, work: Path, reports: Path, cores: int, profile=None) -> int:
-    """The smoke campaign, from scratch, and its checks; returns the number of failed checks."""
+def smoke(lbde: str, work: Path, reports: Path, cores: int, profile=None, extra=()) -> int:
+    """The smoke campaign, from scratch, and its checks; returns the number of failed checks.
+    extra: only slurm_<key>=VALUE (the cluster profile's settings), which change no result."""
     import shutil
     shutil.rmtree(work, ignore_errors=True)  # a test: every rule runs every time
-    rc = run_campaign(lbde, work, reports, "smoke", cores, profile)
+    rc = run_campaign(lbde, work, reports, "smoke", cores, profile, extra)
     fails = int(rc != 0)
     if rc != 0:
         print(f"[het smoke] FAIL  snakemake exit {rc}")
@@ -168,12 +170,15 @@ def main():
         a.cores = int(os.environ.get("LBDE_HET_CORES", os.cpu_count() or 1))
     update = a.update_baseline or os.environ.get("LBDE_UPDATE_BASELINES") == "1"
     extra = [*a.config] if a.config else []
+    changing = [kv for kv in extra if not kv.startswith("slurm_")]  # slurm_<key>: where, not what, runs
     if a.mode == "smoke":
-        fails = smoke(a.lbde, a.work, a.reports, a.cores, a.profile)
+        if changing:
+            sys.exit(f"case.py: --config {changing[0]}: the smoke mode takes only slurm_<key>=VALUE entries")
+        fails = smoke(a.lbde, a.work, a.reports, a.cores, a.profile, extra)
     else:
         fails = run_campaign(a.lbde, a.work, a.reports, a.mode, a.cores, a.profile, extra)
     # the deterministic quantities per seed against the committed baseline (not with --config overrides)
-    if not extra:
+    if not changing:
         fails += het_baseline.check(a.work, load_campaign(a.mode, extra, a.cores), a.mode, a.reports, update)
     sys.exit(1 if fails else 0)
 

@@ -22,9 +22,11 @@ Subcommands (called by the Snakefile, also usable by hand):
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -202,24 +204,55 @@ def status_of(out: Path) -> str | None:
     return run_het.run_status(out)
 
 
-def _lbde(cmd, env, out, spec, sample, t0):
-    """Runs lbde, a progress line every PROGRESS_EVERY s; returns (exit code, stderr)."""
-    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as proc:
-        while True:
-            try:
-                proc.wait(timeout=run_het.PROGRESS_EVERY)
-                break
-            except subprocess.TimeoutExpired:
-                run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
-        _, stderr = proc.communicate()
+def _lbde(cmd, env, out, spec, sample, t0, lock_fd):
+    """Runs lbde, a progress line every PROGRESS_EVERY s; returns (exit code, stderr). lbde inherits
+    the run's lock (it keeps the folder locked if this process dies first); a SIGTERM or SIGINT to
+    this process (scancel, a time limit) is passed on to lbde, which writes its checkpoint and exits 4."""
+    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          pass_fds=(lock_fd,)) as proc:
+        forward = lambda signum, frame: proc.send_signal(signum)  # noqa: E731
+        old = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT)}
+        try:
+            while True:
+                try:
+                    proc.wait(timeout=run_het.PROGRESS_EVERY)
+                    break
+                except subprocess.TimeoutExpired:
+                    run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
+            _, stderr = proc.communicate()
+        finally:
+            for s, h in old.items():
+                signal.signal(s, h)
     return proc.returncode, stderr
+
+
+def lock_run(out: Path, tag: str) -> int:
+    """An exclusive lock on the run's folder (flock on out/.run.lock), held until the run and its lbde
+    have ended: a second attempt of the same run (resubmitted while the first one's lbde still writes
+    its checkpoint, or started by a restarted campaign) waits for the first instead of writing beside it."""
+    fd = os.open(out / ".run.lock", os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        print(f"[het {tag}] another attempt of this run holds {out / '.run.lock'}: waiting for it to end", flush=True)
+        fcntl.flock(fd, fcntl.LOCK_EX)
+    return fd
 
 
 def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minutes: float = 0.0) -> int:
     """One HET run, single-threaded; resumes from a checkpoint left by a killed/interrupted attempt.
-    Writes het_meta.json (the job's output) last, so that its presence means a finished run."""
+    Writes het_meta.json (the job's output) last, so that its presence means a finished run. Holds
+    the run folder's lock (lock_run) throughout."""
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
+    lock_fd = lock_run(out, spec["tag"])
+    try:
+        return _job_run(lbde, spec, sample_json, out, checkpoint_minutes, lock_fd)
+    finally:
+        os.close(lock_fd)
+
+
+def _job_run(lbde, spec, sample_json, out, checkpoint_minutes, lock_fd) -> int:
     sample = json.loads(Path(sample_json).read_text())
     sets = run_sets(spec, sample, checkpoint_minutes)
     cmd = [lbde, "run", str(SCENE), "--out", str(out), "--quiet", "--threads", "1"]
@@ -232,11 +265,11 @@ def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minu
         print(f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}", flush=True)
     env = dict(os.environ, OMP_NUM_THREADS="1")  # with --threads 1: one core per run
     t0 = time.time()
-    rc, stderr = _lbde(cmd, env, out, spec, sample, t0)
+    rc, stderr = _lbde(cmd, env, out, spec, sample, t0, lock_fd)
     if resumed and rc == 2:  # the checkpoint belongs to another scene (the run's variant changed): start afresh
         print(f"[het {spec['tag']}] checkpoint refused ({stderr.strip()[-300:]}): a fresh run", flush=True)
         resumed = False
-        rc, stderr = _lbde(cmd[:-1], env, out, spec, sample, t0)
+        rc, stderr = _lbde(cmd[:-1], env, out, spec, sample, t0, lock_fd)
     status = status_of(out)
     if rc != 0 and not (rc == DIVERGED_EXIT and status == "diverged"):
         print(f"[het {spec['tag']}] lbde failed ({rc}): {stderr.strip()[-2000:]}", file=sys.stderr)

@@ -1,5 +1,6 @@
 """The HET campaign's workflow with the solver (ctest validation.het.workflow; LBDE = the lbde binary):
-the cluster code path through the shipped Slurm profile with a local stand-in for sbatch/sacct, and
+the cluster code path through the shipped Slurm profile with a local stand-in for Slurm (the paths a
+one-node cluster cannot produce: an accounting database; test_real_slurm.py runs a real Slurm), and
 the resume of a killed run from its checkpoint."""
 import json
 import os
@@ -19,19 +20,22 @@ pytestmark = pytest.mark.skipif(not LBDE, reason="LBDE (the lbde binary) not set
 sys.path.insert(0, str(WF))
 
 
-def _wrapper(tmp_path, name, sub):
-    p = tmp_path / name
-    p.write_text(f"#!/usr/bin/env bash\nexec {PY} {WF / 'tests' / 'fake_slurm.py'} {sub} \"$@\"\n")
-    p.chmod(0o755)
-    return p
+def fake_slurm_env(tmp_path) -> dict:
+    """The environment in which the profile's scripts call the stand-in (fake_slurm.py)."""
+    env = {"FAKE_SLURM_DIR": str(tmp_path / "slurm")}
+    for sub in ("sbatch", "sacct", "scontrol", "scancel"):
+        p = tmp_path / "bin" / sub
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(f"#!/usr/bin/env bash\nexec {PY} {WF / 'tests' / 'fake_slurm.py'} {sub} \"$@\"\n")
+        p.chmod(0o755)
+        env[f"HET_{sub.upper()}"] = str(p)
+    return env
 
 
 def test_cluster_path_through_the_slurm_profile(tmp_path):
     """snakemake --profile profiles/slurm on a two-run smoke campaign (one of them in the first tier,
-    rule run_first): every job through `sbatch`."""
-    env = dict(os.environ, FAKE_SLURM_DIR=str(tmp_path / "slurm"), MPLBACKEND="Agg", CI="true",  # CI: 1 s polls
-               HET_SBATCH=str(_wrapper(tmp_path, "sbatch", "sbatch")),
-               HET_SACCT=str(_wrapper(tmp_path, "sacct", "sacct")))
+    rule run_first): every job through `sbatch`, each job's state from the accounting database."""
+    env = dict(os.environ, MPLBACKEND="Agg", CI="true", **fake_slurm_env(tmp_path))  # CI: 1 s polls
     over = ["seeds=[2011]", "cohesions=[0.25, 2.53]", "studies=null", "grid=null", "regime=null"]
     cmd = [PY, "-m", "snakemake", "-s", str(WF / "Snakefile"), "--directory", str(tmp_path / "w"),
            "--configfile", str(WF / "config" / "smoke.yaml"), "--config", f"lbde={LBDE}",
@@ -43,7 +47,11 @@ def test_cluster_path_through_the_slurm_profile(tmp_path):
     # sbatch job with a time limit and one CPU
     assert len(sub) == 6, sub
     assert all("--time=" in ln and "--cpus-per-task=1" in ln for ln in sub)
-    assert sum("--job-name=het-run_first" in ln for ln in sub) == 1 and sum("--job-name=het-run " in ln for ln in sub) == 1, sub
+    assert sum("--job-name=het-run_first-s2011_C2.53" in ln for ln in sub) == 1, sub
+    assert sum("--job-name=het-run-s2011_C0.25" in ln for ln in sub) == 1, sub
+    assert all(f"--output={tmp_path / 'w' / 'logs' / 'slurm'}/het-" in ln for ln in sub), sub
+    status = (tmp_path / "w" / "logs" / "slurm" / "status.log").read_text().splitlines()
+    assert len(status) == 6 and all(": success (sacct)" in ln for ln in status), status
     res = json.loads((tmp_path / "rep" / "validation" / "het" / "result.json").read_text())
     assert len(res["findings"]) == 6
     assert json.loads((tmp_path / "w" / "runs" / "s2011_C0.25_dP0.2_T0.01_base" / "het_meta.json")

@@ -365,7 +365,39 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     expect = (f"; finished runs ran {100.0 * share:.0f} % of their planned steps, at most {bound:.1f} min with every "
               f"run to its T" if share < 1.0 else "")
     return (f"[het campaign] runs done {done}/{n} ({100.0 * done / max(1, n):.0f} %), started and unfinished {started}{el}, "
-            f"ETA {eta:.1f} min ({ms:.2g} ms per LB step on {cores} core(s){expect})")
+            f"ETA {eta:.1f} min ({ms:.2g} ms per LB step on {cores} core(s){expect}){slurm_progress(work)}")
+
+
+def slurm_progress(work: Path, log_dir: str = "logs/slurm") -> str:
+    """'; Slurm jobs: ...' from the records of the cluster profile (profiles/slurm/slurm_common.py) in
+    WORK/LOG_DIR: jobs submitted, ended (an exit record or a final state in status.log), failed,
+    started and not ended, queued; '' without a cluster."""
+    d = work / log_dir
+    if not (d / "jobs").is_dir():
+        return ""
+    final = {}
+    try:
+        for ln in (d / "status.log").read_text().splitlines():
+            m = ln.split(" job ", 1)[-1].split(" ", 1)
+            if len(m) == 2 and ("): success (" in m[1] or "): failed (" in m[1]):
+                final[m[0]] = "failed" if "): failed (" in m[1] else "success"
+    except OSError:
+        pass
+    n = ended = failed = started = 0
+    for f in (d / "jobs").glob("*.json"):
+        try:
+            rec = json.loads(f.read_text())
+        except (OSError, ValueError):
+            continue
+        n += 1
+        jid = str(rec.get("jobid"))
+        if jid in final or Path(rec.get("exit", "")).is_file():
+            ended += 1
+            failed += final.get(jid) == "failed"
+        elif Path(rec.get("start", "")).is_file():
+            started += 1
+    return (f"; Slurm jobs: {n} submitted, {ended} ended ({failed} failed), {started} running, "
+            f"{n - ended - started} queued")
 
 
 def main(argv=None) -> int:

@@ -7,10 +7,12 @@ the packages.
    the repository root, the profile by its relative path, the smoke campaign. It completes, passes
    case.py's checks and equals a local run of the same campaign (the HET baseline's deterministic
    quantities: samples, bonds, DE steps; and every run's series byte for byte).
-2. Faults, in one campaign of two longer runs: a run cancelled with scancel mid-run (reported
-   failed, resubmitted, continues from its checkpoint); slurmd restarted under running jobs;
-   Snakemake killed (SIGKILL, with case.py) and the same command run again (it adopts the jobs still
-   running and continues). The finished campaign equals an uninterrupted local one."""
+2. Faults, in one campaign of two longer runs: Ctrl-C (the campaign cancels its jobs; started
+   again, it continues); a run cancelled with scancel mid-run (reported failed, resubmitted,
+   continues from its checkpoint); slurmd restarted under running jobs; Snakemake killed (SIGKILL,
+   with case.py) and the same command run again (it adopts the jobs still running and continues).
+   The finished campaign equals an uninterrupted local one. Then, once the controller has forgotten
+   them, the status of two ended jobs from their exit records."""
 import json
 import os
 import re
@@ -143,6 +145,15 @@ def _job(cluster, pattern: str, states=("RUNNING",)):
     return next((j for j in cluster.jobs() if re.fullmatch(pattern, j["name"]) and j["state"] in states), None)
 
 
+def _started(work: Path, jobid: str):
+    """When the job's script started (its start record, slurm_common.py), or None."""
+    try:
+        rec = json.loads((work / "logs" / "slurm" / "jobs" / f"{jobid}.json").read_text())
+        return float(Path(rec["start"]).read_text().split()[0])
+    except (OSError, ValueError, KeyError, IndexError):
+        return None
+
+
 def _wait(cond, what: str, proc=None, timeout: float = 300):
     t0 = time.time()
     while True:
@@ -165,13 +176,31 @@ def test_faults_survived(cluster, tmp_path):
     work, env = tmp_path / "slurm", env_of(cluster)
     cmd = [PY, "validation/het/case.py", "--lbde", LBDE, "--reports", str(tmp_path / "slurm-reports"),
            "--mode", "reduced", "--work", str(work), "--cores", "2", "--profile", PROFILE, "--config", *FAULT_CONFIG]
+    run_a = work / "runs" / tag_a
+    pat_a = rf"het-run(_first)?-{re.escape(tag_a)}"
+    # 0. Ctrl-C (SIGINT to case.py and Snakemake, as a terminal sends it) once the runs are running:
+    # the campaign cancels its jobs, nothing is left on the cluster
+    log0 = open(tmp_path / "campaign-0.log", "w")
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log0, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        _wait(lambda: (run_a / "timeseries.csv").is_file() and _job(cluster, pat_a), "run A running", p)
+        os.killpg(p.pid, signal.SIGINT)
+        p.wait(timeout=120)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+        log0.close()
+    _wait(lambda: not [j for j in cluster.jobs() if j["name"].startswith("het-")], "job left after Ctrl-C", timeout=60)
+    assert not (run_a / "het_meta.json").is_file(), "run A finished before Ctrl-C: lengthen T"
+    interrupted = json.loads((run_a / "summary.json").read_text())["status"]
     log1 = open(tmp_path / "campaign-1.log", "w")
     p = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log1, stderr=subprocess.STDOUT, start_new_session=True)
     try:
-        # 1. run A cancelled mid-run, once it has a checkpoint
-        run_a = work / "runs" / tag_a
-        pat_a = rf"het-run(_first)?-{re.escape(tag_a)}"
-        job_a = _wait(lambda: (run_a / "checkpoint.bin").is_file() and _job(cluster, pat_a), "run A with a checkpoint", p)
+        # 1. run A cancelled mid-run, once this attempt has written a checkpoint
+        job_a = _wait(lambda: _job(cluster, pat_a), "run A running again", p)
+        _wait(lambda: (started := _started(work, job_a["id"])) and (run_a / "checkpoint.bin").is_file()
+              and (run_a / "checkpoint.bin").stat().st_mtime > started, "a checkpoint of run A's new attempt", p)
         cluster.cmd("scancel", job_a["id"], check=True)
         assert not (run_a / "het_meta.json").is_file(), "run A finished before it could be cancelled: lengthen T"
         # resubmitted (restart-times): a new job of run A
@@ -218,13 +247,23 @@ def test_faults_survived(cluster, tmp_path):
     assert sum(rc["rule"] == "sample" for rc in records) == 1, "the sample was made again after the restart"
     runs_submitted = {t: sum(rc["rule"].startswith("run") and (rc["wildcards"] or {}).get("tag") == t for rc in records)
                       for t in (tag_a, tag_b)}
-    assert runs_submitted[tag_a] == 2, runs_submitted  # the cancelled attempt and its resubmission
+    # the attempt stopped by Ctrl-C, the cancelled one, its resubmission
+    assert runs_submitted[tag_a] == 3, runs_submitted
     # the uninterrupted campaign, locally
     run_local([PY, str(HET / "case.py"), "--lbde", LBDE, "--reports", str(tmp_path / "local-reports"),
                "--mode", "reduced", "--work", str(tmp_path / "local"), "--cores", "2", "--config", *FAULT_CONFIG])
     n = assert_same(deterministic(work, camp), deterministic(tmp_path / "local", camp), "fault campaign")
     steps = {t: json.loads((work / "runs" / t / "summary.json").read_text())["steps"] for t in camp.runs}
-    print(f"[real slurm] faults: job {job_a['id']} of {tag_a} cancelled and resumed (job {job_a2['id']}, from step "
+    # once the controller has forgotten them (MinJobAge), the jobs' exit records answer
+    sample_job = next(rc["jobid"] for rc in records if rc["rule"] == "sample")
+    for jid, answer in ((sample_job, "success"), (job_a["id"], "failed")):
+        _wait(lambda: "Invalid job id" in cluster.cmd("scontrol", "show", "job", jid), f"job {jid} forgotten", timeout=180)
+        r = subprocess.run([PY, str(WF / "profiles" / "slurm" / "slurm_status.py"), jid], cwd=work, env=env,
+                           capture_output=True, text=True, timeout=60)
+        assert r.stdout.strip() == answer, (jid, r.stdout, r.stderr)
+        assert re.search(rf" job {jid} \(.*\): {answer} \(exit record\)", status_lines(work)[-1]), status_lines(work)[-1]
+    print(f"[real slurm] faults: Ctrl-C cancelled every job (run A's summary: {interrupted}); "
+          f"job {job_a['id']} of {tag_a} cancelled and resumed (job {job_a2['id']}, from step "
           f"{summary_a['resumed_from_step']}), slurmd restarted under {[j['id'] for j in running]}, Snakemake killed "
           f"under {[j['id'] for j in unfinished]} (adopted; the rerun took {t_rerun:.0f} s); LB steps {steps}; "
           f"{n} deterministic quantities and files equal to the uninterrupted local campaign")

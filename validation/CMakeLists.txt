@@ -22,7 +22,7 @@ set_tests_properties(validation.het.workflow PROPERTIES LABELS validation
 # packages pytest skips it with the reason, and ctest reports it skipped (never passed).
 add_test(NAME validation.het.slurm
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -s -p no:cacheprovider
-          ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests/test_real_slurm.py)
+          --basetemp=${CMAKE_CURRENT_BINARY_DIR}/work/het-slurm ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests/test_real_slurm.py)
 set_tests_properties(validation.het.slurm PROPERTIES LABELS validation
   ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1;LBDE=$<TARGET_FILE:lbde>" TIMEOUT 900
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[[0-9]+\\] .*no real Slurm")

@@ -43,6 +43,7 @@ LAMBDA = 1.1             # scene.toml collision.lambda (cost estimates only)
 NU = 1.0e-6              # scene.toml fluid.nu (cost estimates only)
 # LB steps of an `lbde run` exit 3 with summary status "diverged": kept as a result (a point of a study).
 DIVERGED_EXIT = 3
+INTERRUPTED_EXIT = 4  # `lbde run` stopped by SIGINT/SIGTERM after writing a checkpoint
 
 
 def fmt(v: float) -> str:
@@ -226,6 +227,19 @@ def _lbde(cmd, env, out, spec, sample, t0, lock_fd):
     return proc.returncode, stderr
 
 
+def say(out: Path, line: str, err: bool = False) -> None:
+    """One line of a run's job: to its stdout/stderr (the rule's log) and appended to out/job.log,
+    with the time and, under Slurm, the job id. job.log keeps every attempt of the run: Snakemake
+    deletes the rule's log before it starts a job, also one that a restarted campaign adopts."""
+    print(line, file=sys.stderr if err else sys.stdout, flush=True)
+    job = os.environ.get("SLURM_JOB_ID")
+    try:
+        with open(out / "job.log", "a") as f:
+            f.write(time.strftime("%Y-%m-%dT%H:%M:%S ") + (f"[Slurm job {job}] " if job else "") + line + "\n")
+    except OSError:
+        pass
+
+
 def lock_run(out: Path, tag: str) -> int:
     """An exclusive lock on the run's folder (flock on out/.run.lock), held until the run and its lbde
     have ended: a second attempt of the same run (resubmitted while the first one's lbde still writes
@@ -234,7 +248,7 @@ def lock_run(out: Path, tag: str) -> int:
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
-        print(f"[het {tag}] another attempt of this run holds {out / '.run.lock'}: waiting for it to end", flush=True)
+        say(out, f"[het {tag}] another attempt of this run holds {out / '.run.lock'}: waiting for it to end")
         fcntl.flock(fd, fcntl.LOCK_EX)
     return fd
 
@@ -262,17 +276,23 @@ def _job_run(lbde, spec, sample_json, out, checkpoint_minutes, lock_fd) -> int:
     resumed = (out / "checkpoint.bin").is_file() and status_of(out) not in ("ok", "diverged")
     if resumed:
         cmd.append("--resume")
-        print(f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}", flush=True)
+        say(out, f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}")
+    else:
+        say(out, f"[het {spec['tag']}] starting")
     env = dict(os.environ, OMP_NUM_THREADS="1")  # with --threads 1: one core per run
     t0 = time.time()
     rc, stderr = _lbde(cmd, env, out, spec, sample, t0, lock_fd)
     if resumed and rc == 2:  # the checkpoint belongs to another scene (the run's variant changed): start afresh
-        print(f"[het {spec['tag']}] checkpoint refused ({stderr.strip()[-300:]}): a fresh run", flush=True)
+        say(out, f"[het {spec['tag']}] checkpoint refused ({stderr.strip()[-300:]}): a fresh run")
         resumed = False
         rc, stderr = _lbde(cmd[:-1], env, out, spec, sample, t0, lock_fd)
     status = status_of(out)
     if rc != 0 and not (rc == DIVERGED_EXIT and status == "diverged"):
-        print(f"[het {spec['tag']}] lbde failed ({rc}): {stderr.strip()[-2000:]}", file=sys.stderr)
+        if rc == INTERRUPTED_EXIT:  # SIGTERM/SIGINT: scancel, a time limit, Ctrl-C; lbde wrote a checkpoint
+            say(out, f"[het {spec['tag']}] interrupted (lbde exit {rc}; the next attempt resumes): "
+                     f"{(stderr.strip().splitlines() or [''])[-1][:300]}", err=True)
+        else:
+            say(out, f"[het {spec['tag']}] lbde failed ({rc}): {stderr.strip()[-2000:]}", err=True)
         return rc or 1
     summary = json.loads((out / "summary.json").read_text())
     meta = {k: v for k, v in sample.items() if k != "packing"}
@@ -289,8 +309,9 @@ def _job_run(lbde, spec, sample_json, out, checkpoint_minutes, lock_fd) -> int:
     tmp.write_text(json.dumps(meta, indent=2))
     tmp.rename(out / "het_meta.json")
     if status == "diverged":
-        print(f"[het {spec['tag']}] diverged (kept as a result): {stderr.strip().splitlines()[-1][:300]}",
-              flush=True)
+        say(out, f"[het {spec['tag']}] diverged (kept as a result): {stderr.strip().splitlines()[-1][:300]}")
+    else:
+        say(out, f"[het {spec['tag']}] finished: {summary.get('steps')} LB steps, status {status}")
     return 0
 
 

@@ -203,16 +203,13 @@ def test_faults_survived(cluster, tmp_path):
               and (run_a / "checkpoint.bin").stat().st_mtime > started, "a checkpoint of run A's new attempt", p)
         cluster.cmd("scancel", job_a["id"], check=True)
         assert not (run_a / "het_meta.json").is_file(), "run A finished before it could be cancelled: lengthen T"
-        # resubmitted (restart-times): a new job of run A
-        job_a2 = _wait(lambda: (j := _job(cluster, pat_a, ("PENDING", "RUNNING"))) and j["id"] != job_a["id"] and j,
-                       "run A resubmitted", p)
+        # resubmitted (restart-times): a new job of run A, running
+        job_a2 = _wait(lambda: (j := _job(cluster, pat_a)) and j["id"] != job_a["id"] and j, "run A resubmitted", p)
         # 2. slurmd restarted under the running jobs
-        running = _wait(lambda: [j for j in cluster.jobs() if j["name"].startswith("het-run") and j["state"] == "RUNNING"],
-                        "a run job running", p)
+        running = [j for j in cluster.jobs() if j["name"].startswith("het-run") and j["state"] == "RUNNING"]
         cluster.restart_slurmd()
-        # 3. Snakemake killed (with case.py) while a run still runs on Slurm
-        alive = _wait(lambda: [j for j in cluster.jobs() if j["name"].startswith("het-run") and j["state"] == "RUNNING"],
-                      "a run job running after the slurmd restart", p)
+        # 3. Snakemake killed (with case.py) while run A's new attempt still runs on Slurm
+        assert _job(cluster, pat_a), "run A's new attempt ended before Snakemake could be killed: lengthen T"
         os.killpg(p.pid, signal.SIGKILL)
         p.wait()
     finally:
@@ -220,9 +217,8 @@ def test_faults_survived(cluster, tmp_path):
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
         log1.close()
-    unfinished = [j for j in alive if j["id"] in {x["id"] for x in cluster.jobs()}]
-    assert unfinished, "every run ended before Snakemake was killed: lengthen T"
     # the same command again: it continues
+    assert _job(cluster, pat_a), "run A's new attempt ended before the campaign was restarted: lengthen T"
     t0 = time.time()
     r = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=TIMEOUT)
     assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-4000:] + cluster.logs()
@@ -236,19 +232,23 @@ def test_faults_survived(cluster, tmp_path):
     meta_a = json.loads((run_a / "het_meta.json").read_text())
     summary_a = json.loads((run_a / "summary.json").read_text())
     assert meta_a["resumed"] is True and summary_a.get("resumed_from_step", 0) > 0, (meta_a, summary_a)
-    # the jobs running at the slurmd restart ended success (or, still running at the kill, were adopted)
+    attempts = (run_a / "job.log").read_text()  # every attempt's lines (Snakemake deletes the rule's log)
+    assert f"[Slurm job {job_a2['id']}] [het {tag_a}] resuming from" in attempts, attempts
+    assert f"[Slurm job {job_a2['id']}] [het {tag_a}] finished: " in attempts, attempts
+    # the jobs running at the slurmd restart ran to their end: their exit records say 0
+    assert running, "no run job was running at the slurmd restart"
     for j in running:
-        assert any("success" in ln or "adopted" in ln for ln in said(j["id"])), (j, said(j["id"]))
-    # the jobs still running when Snakemake was killed were adopted by the restarted campaign, not run twice
-    for j in unfinished:
-        assert any("adopted" in ln for ln in said(j["id"])), (j, lines)
-        assert any("success" in ln for ln in said(j["id"])), (j, lines)
+        rec = json.loads((work / "logs" / "slurm" / "jobs" / f"{j['id']}.json").read_text())
+        assert Path(rec["exit"]).read_text().strip() == "0", (j, said(j["id"]))
+    # run A's attempt, running when Snakemake was killed, was adopted by the restarted campaign
+    assert any("adopted" in ln for ln in said(job_a2["id"])) and any("success" in ln for ln in said(job_a2["id"])), lines
     records = [json.loads(f.read_text()) for f in (work / "logs" / "slurm" / "jobs").glob("*.json")]
     assert sum(rc["rule"] == "sample" for rc in records) == 1, "the sample was made again after the restart"
     runs_submitted = {t: sum(rc["rule"].startswith("run") and (rc["wildcards"] or {}).get("tag") == t for rc in records)
                       for t in (tag_a, tag_b)}
-    # the attempt stopped by Ctrl-C, the cancelled one, its resubmission
-    assert runs_submitted[tag_a] == 3, runs_submitted
+    # run A: the attempt stopped by Ctrl-C, the cancelled one, its resubmission (adopted, not
+    # submitted again); run B: the attempt stopped by Ctrl-C, the next one
+    assert runs_submitted == {tag_a: 3, tag_b: 2}, runs_submitted
     # the uninterrupted campaign, locally
     run_local([PY, str(HET / "case.py"), "--lbde", LBDE, "--reports", str(tmp_path / "local-reports"),
                "--mode", "reduced", "--work", str(tmp_path / "local"), "--cores", "2", "--config", *FAULT_CONFIG])
@@ -265,6 +265,6 @@ def test_faults_survived(cluster, tmp_path):
     print(f"[real slurm] faults: Ctrl-C cancelled every job (run A's summary: {interrupted}); "
           f"job {job_a['id']} of {tag_a} cancelled and resumed (job {job_a2['id']}, from step "
           f"{summary_a['resumed_from_step']}), slurmd restarted under {[j['id'] for j in running]}, Snakemake killed "
-          f"under {[j['id'] for j in unfinished]} (adopted; the rerun took {t_rerun:.0f} s); LB steps {steps}; "
+          f"under job {job_a2['id']} (adopted; the rerun took {t_rerun:.0f} s); LB steps {steps}; "
           f"{n} deterministic quantities and files equal to the uninterrupted local campaign")
     assert campaign.status_of(run_a) == "ok"

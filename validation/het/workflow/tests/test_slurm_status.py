@@ -163,6 +163,11 @@ def test_settings_and_overrides(cluster, tmp_path):
     line = (cluster / "slurm" / "submitted.log").read_text().splitlines()[-1]
     for o in ("--partition=short", "--account=proj7", "--mem=1500", "--time=20", "--job-name=xrun"):
         assert o in line.split(), (o, line)
+    props["resources"]["slurm_mem_factor"] = "0"  # the partition's default memory
+    (cluster / "p.sh").write_text(f"#!/bin/sh\n# properties = {json.dumps(props)}\nexit 0\n")
+    assert submit(cluster / "p.sh").returncode == 0
+    line = (cluster / "slurm" / "submitted.log").read_text().splitlines()[-1]
+    assert "--mem" not in line, line
     wait_ended(cluster, r.stdout.strip())
     bad = tmp_path / "bad.yaml"
     bad.write_text("partition: x\nmem_factr: 2\n")

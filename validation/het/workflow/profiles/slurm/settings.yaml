@@ -6,7 +6,8 @@
 partition: ""                 # sbatch --partition; empty: the cluster's default partition
 account: ""                   # sbatch --account; empty: your default account
 qos: ""                       # sbatch --qos; empty: the default QOS
-mem_factor: 1.0               # --mem = ceil(mem_mb x mem_factor) MB (mem_mb: each rule's resources in the Snakefile)
+mem_factor: 1.0               # --mem = ceil(mem_mb x mem_factor) MB (mem_mb: each rule's resources in the Snakefile);
+                              # 0: no --mem (the partition's default memory per CPU)
 time_factor: 1.0              # --time = max(min_time, ceil(runtime x time_factor)) minutes (runtime: the rule's
                               # resources; for a run, the LB steps at ms_per_step of the configuration, x 3)
 min_time: 5                   # minutes: the shortest time limit asked for

@@ -62,8 +62,9 @@ def load_settings(path: Path = SETTINGS_FILE, overrides: dict | None = None) -> 
             s[k] = float(s[k])
         except (TypeError, ValueError):
             raise SettingsError(f"{path}: key {k}: {s[k]!r} is not a number")
-        if s[k] <= 0:
-            raise SettingsError(f"{path}: key {k}: {s[k]!r} must be positive")
+        if s[k] < 0 or (s[k] == 0 and k != "mem_factor"):
+            raise SettingsError(f"{path}: key {k}: {s[k]!r} must be positive"
+                                + (" (or 0: no --mem)" if k == "mem_factor" else ""))
     if isinstance(s["sbatch_extra"], str):
         s["sbatch_extra"] = s["sbatch_extra"].split()
     for k in ("partition", "account", "qos", "job_name", "log_dir"):

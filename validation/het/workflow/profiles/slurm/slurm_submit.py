@@ -75,7 +75,7 @@ def sbatch_options(settings: dict, props: dict, name: str, out: str) -> tuple[li
     minutes = max(int(settings["min_time"]), int(math.ceil(runtime * settings["time_factor"])))
     opts = ["--parsable", f"--job-name={name}", f"--cpus-per-task={threads}", f"--time={minutes}",
             f"--output={out}", "--open-mode=append"]
-    if res.get("mem_mb"):
+    if res.get("mem_mb") and settings["mem_factor"] > 0:  # mem_factor 0: the cluster's default memory
         opts.append(f"--mem={int(math.ceil(float(res['mem_mb']) * settings['mem_factor']))}")
     for k in ("partition", "account", "qos"):
         if settings[k]:

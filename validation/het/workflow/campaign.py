@@ -22,9 +22,11 @@ Subcommands (called by the Snakefile, also usable by hand):
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -41,6 +43,7 @@ LAMBDA = 1.1             # scene.toml collision.lambda (cost estimates only)
 NU = 1.0e-6              # scene.toml fluid.nu (cost estimates only)
 # LB steps of an `lbde run` exit 3 with summary status "diverged": kept as a result (a point of a study).
 DIVERGED_EXIT = 3
+INTERRUPTED_EXIT = 4  # `lbde run` stopped by SIGINT/SIGTERM after writing a checkpoint
 
 
 def fmt(v: float) -> str:
@@ -202,24 +205,68 @@ def status_of(out: Path) -> str | None:
     return run_het.run_status(out)
 
 
-def _lbde(cmd, env, out, spec, sample, t0):
-    """Runs lbde, a progress line every PROGRESS_EVERY s; returns (exit code, stderr)."""
-    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as proc:
-        while True:
-            try:
-                proc.wait(timeout=run_het.PROGRESS_EVERY)
-                break
-            except subprocess.TimeoutExpired:
-                run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
-        _, stderr = proc.communicate()
+def _lbde(cmd, env, out, spec, sample, t0, lock_fd):
+    """Runs lbde, a progress line every PROGRESS_EVERY s; returns (exit code, stderr). lbde inherits
+    the run's lock (it keeps the folder locked if this process dies first); a SIGTERM or SIGINT to
+    this process (scancel, a time limit) is passed on to lbde, which writes its checkpoint and exits 4."""
+    with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          pass_fds=(lock_fd,)) as proc:
+        forward = lambda signum, frame: proc.send_signal(signum)  # noqa: E731
+        old = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT)}
+        try:
+            while True:
+                try:
+                    proc.wait(timeout=run_het.PROGRESS_EVERY)
+                    break
+                except subprocess.TimeoutExpired:
+                    run_het.print_progress(out, (spec["tag"], spec["T"], sample["M0"]), time.time() - t0)
+            _, stderr = proc.communicate()
+        finally:
+            for s, h in old.items():
+                signal.signal(s, h)
     return proc.returncode, stderr
+
+
+def say(out: Path, line: str, err: bool = False) -> None:
+    """One line of a run's job: to its stdout/stderr (the rule's log) and appended to out/job.log,
+    with the time and, under Slurm, the job id. job.log keeps every attempt of the run: Snakemake
+    deletes the rule's log before it starts a job, also one that a restarted campaign adopts."""
+    print(line, file=sys.stderr if err else sys.stdout, flush=True)
+    job = os.environ.get("SLURM_JOB_ID")
+    try:
+        with open(out / "job.log", "a") as f:
+            f.write(time.strftime("%Y-%m-%dT%H:%M:%S ") + (f"[Slurm job {job}] " if job else "") + line + "\n")
+    except OSError:
+        pass
+
+
+def lock_run(out: Path, tag: str) -> int:
+    """An exclusive lock on the run's folder (flock on out/.run.lock), held until the run and its lbde
+    have ended: a second attempt of the same run (resubmitted while the first one's lbde still writes
+    its checkpoint, or started by a restarted campaign) waits for the first instead of writing beside it."""
+    fd = os.open(out / ".run.lock", os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        say(out, f"[het {tag}] another attempt of this run holds {out / '.run.lock'}: waiting for it to end")
+        fcntl.flock(fd, fcntl.LOCK_EX)
+    return fd
 
 
 def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minutes: float = 0.0) -> int:
     """One HET run, single-threaded; resumes from a checkpoint left by a killed/interrupted attempt.
-    Writes het_meta.json (the job's output) last, so that its presence means a finished run."""
+    Writes het_meta.json (the job's output) last, so that its presence means a finished run. Holds
+    the run folder's lock (lock_run) throughout."""
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
+    lock_fd = lock_run(out, spec["tag"])
+    try:
+        return _job_run(lbde, spec, sample_json, out, checkpoint_minutes, lock_fd)
+    finally:
+        os.close(lock_fd)
+
+
+def _job_run(lbde, spec, sample_json, out, checkpoint_minutes, lock_fd) -> int:
     sample = json.loads(Path(sample_json).read_text())
     sets = run_sets(spec, sample, checkpoint_minutes)
     cmd = [lbde, "run", str(SCENE), "--out", str(out), "--quiet", "--threads", "1"]
@@ -229,17 +276,23 @@ def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minu
     resumed = (out / "checkpoint.bin").is_file() and status_of(out) not in ("ok", "diverged")
     if resumed:
         cmd.append("--resume")
-        print(f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}", flush=True)
+        say(out, f"[het {spec['tag']}] resuming from {out / 'checkpoint.bin'}")
+    else:
+        say(out, f"[het {spec['tag']}] starting")
     env = dict(os.environ, OMP_NUM_THREADS="1")  # with --threads 1: one core per run
     t0 = time.time()
-    rc, stderr = _lbde(cmd, env, out, spec, sample, t0)
+    rc, stderr = _lbde(cmd, env, out, spec, sample, t0, lock_fd)
     if resumed and rc == 2:  # the checkpoint belongs to another scene (the run's variant changed): start afresh
-        print(f"[het {spec['tag']}] checkpoint refused ({stderr.strip()[-300:]}): a fresh run", flush=True)
+        say(out, f"[het {spec['tag']}] checkpoint refused ({stderr.strip()[-300:]}): a fresh run")
         resumed = False
-        rc, stderr = _lbde(cmd[:-1], env, out, spec, sample, t0)
+        rc, stderr = _lbde(cmd[:-1], env, out, spec, sample, t0, lock_fd)
     status = status_of(out)
     if rc != 0 and not (rc == DIVERGED_EXIT and status == "diverged"):
-        print(f"[het {spec['tag']}] lbde failed ({rc}): {stderr.strip()[-2000:]}", file=sys.stderr)
+        if rc == INTERRUPTED_EXIT:  # SIGTERM/SIGINT: scancel, a time limit, Ctrl-C; lbde wrote a checkpoint
+            say(out, f"[het {spec['tag']}] interrupted (lbde exit {rc}; the next attempt resumes): "
+                     f"{(stderr.strip().splitlines() or [''])[-1][:300]}", err=True)
+        else:
+            say(out, f"[het {spec['tag']}] lbde failed ({rc}): {stderr.strip()[-2000:]}", err=True)
         return rc or 1
     summary = json.loads((out / "summary.json").read_text())
     meta = {k: v for k, v in sample.items() if k != "packing"}
@@ -256,8 +309,9 @@ def job_run(lbde: str, spec: dict, sample_json: Path, out: Path, checkpoint_minu
     tmp.write_text(json.dumps(meta, indent=2))
     tmp.rename(out / "het_meta.json")
     if status == "diverged":
-        print(f"[het {spec['tag']}] diverged (kept as a result): {stderr.strip().splitlines()[-1][:300]}",
-              flush=True)
+        say(out, f"[het {spec['tag']}] diverged (kept as a result): {stderr.strip().splitlines()[-1][:300]}")
+    else:
+        say(out, f"[het {spec['tag']}] finished: {summary.get('steps')} LB steps, status {status}")
     return 0
 
 
@@ -332,7 +386,39 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     expect = (f"; finished runs ran {100.0 * share:.0f} % of their planned steps, at most {bound:.1f} min with every "
               f"run to its T" if share < 1.0 else "")
     return (f"[het campaign] runs done {done}/{n} ({100.0 * done / max(1, n):.0f} %), started and unfinished {started}{el}, "
-            f"ETA {eta:.1f} min ({ms:.2g} ms per LB step on {cores} core(s){expect})")
+            f"ETA {eta:.1f} min ({ms:.2g} ms per LB step on {cores} core(s){expect}){slurm_progress(work)}")
+
+
+def slurm_progress(work: Path, log_dir: str = "logs/slurm") -> str:
+    """'; Slurm jobs: ...' from the records of the cluster profile (profiles/slurm/slurm_common.py) in
+    WORK/LOG_DIR: jobs submitted, ended (an exit record or a final state in status.log), failed,
+    started and not ended, queued; '' without a cluster."""
+    d = work / log_dir
+    if not (d / "jobs").is_dir():
+        return ""
+    final = {}
+    try:
+        for ln in (d / "status.log").read_text().splitlines():
+            m = ln.split(" job ", 1)[-1].split(" ", 1)
+            if len(m) == 2 and ("): success (" in m[1] or "): failed (" in m[1]):
+                final[m[0]] = "failed" if "): failed (" in m[1] else "success"
+    except OSError:
+        pass
+    n = ended = failed = started = 0
+    for f in (d / "jobs").glob("*.json"):
+        try:
+            rec = json.loads(f.read_text())
+        except (OSError, ValueError):
+            continue
+        n += 1
+        jid = str(rec.get("jobid"))
+        if jid in final or Path(rec.get("exit", "")).is_file():
+            ended += 1
+            failed += final.get(jid) == "failed"
+        elif Path(rec.get("start", "")).is_file():
+            started += 1
+    return (f"; Slurm jobs: {n} submitted, {ended} ended ({failed} failed), {started} running, "
+            f"{n - ended - started} queued")
 
 
 def main(argv=None) -> int:

@@ -18,6 +18,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# Eigen and GSL: only the verification tools link them (verification/operator, dem_modes,
+# rotating_walls); the solver stays free of them.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
 # Debian's python3-* packages are seen only by the system interpreter.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with numpy/matplotlib/pytest")
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -50,3 +50,10 @@ add_test(NAME verification.baseline_gate_can_fail
                  --work ${CMAKE_CURRENT_BINARY_DIR}/work/gate_selftest)
 set_tests_properties(verification.baseline_gate_can_fail PROPERTIES
                      LABELS verification ENVIRONMENT MPLBACKEND=Agg TIMEOUT 600)
+
+# lbde_operator builds the solver's one-step LB operator from lb::Fluid::step() and analyses it
+# with Eigen (operator/): Fourier symbol, dispersion, linear stability, exact steady states.
+add_executable(lbde_operator operator/operator_main.cpp operator/solver_step.cpp operator/lattice_symbol.cpp
+  operator/fluid_spec.cpp operator/spectra.cpp operator/periodic_check.cpp operator/dispersion.cpp
+  operator/growth.cpp operator/steady_state.cpp)
+target_link_libraries(lbde_operator PRIVATE lbde_lb Eigen3::Eigen nlohmann_json::nlohmann_json)

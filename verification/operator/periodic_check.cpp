@@ -103,12 +103,20 @@ nlohmann::json cmd_periodic(const Args& a) {
   Eigen::EigenSolver<Eigen::MatrixXd> full(J, false);
   const Eigen::VectorXcd eigs = full.eigenvalues();
   const double eig_dist = std::max(one_sided(eigs, sym_eigs), one_sided(sym_eigs, eigs));
-  return {{"n", N}, {"dim", n}, {"model", spec.collision.trt ? "trt" : "bgk"}, {"lambda", spec.collision.lambda},
+  nlohmann::json out = {{"n", N}, {"dim", n}, {"model", spec.collision.trt ? "trt" : "bgk"}, {"lambda", spec.collision.lambda},
           {"magic", spec.collision.magic}, {"ux", ux}, {"uy", uy}, {"rho0", rho0}, {"h", h}, {"mutant", mutant},
           {"uniform_state_residual", fixed}, {"richardson_correction", richardson_gap},
           {"circulant_error", circulant}, {"in_place_vs_two_lattice", aa_diff},
           {"symbol_block_error", block_err}, {"eigenvalue_distance", eig_dist},
           {"spectral_radius_operator", eigs.cwiseAbs().maxCoeff()}, {"spectral_radius_symbol", radius_sym}};
+  if (a.integer("dump", 0)) {  // the two spectra, for the report's figure
+    for (auto [key, v] : {std::pair{"eigs_operator", &eigs}, {"eigs_symbol", &sym_eigs}}) {
+      nlohmann::json re = nlohmann::json::array(), im = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < v->size(); ++i) { re.push_back((*v)(i).real()); im.push_back((*v)(i).imag()); }
+      out[key] = {{"re", re}, {"im", im}};
+    }
+  }
+  return out;
 }
 
 }  // namespace lbde::verification

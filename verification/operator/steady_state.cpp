@@ -4,7 +4,10 @@
 // solver; and, for plane Poiseuille flow, the offset of the discrete profile from the parabola
 // against the TRT halfway bounce-back result (16 Lambda - 3) g / (24 nu)... (see the case).
 #include <Eigen/Sparse>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseLU>
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "commands.hpp"
@@ -62,6 +65,8 @@ nlohmann::json cmd_steady(const Args& a) {
     throw std::invalid_argument("--case: poiseuille or zouhe, not " + which);
   }
   SolverStep s([&] { return spec.make(); });
+  using clock = std::chrono::steady_clock;
+  const auto t_march = clock::now();
   // The time-marched solver from rest: lb::Fluid::step() until the state stops changing.
   const long max_steps = a.integer("max-steps", 200000);
   s.fluid().init_equilibrium(1.0, 0.0, 0.0);
@@ -76,6 +81,8 @@ nlohmann::json cmd_steady(const Args& a) {
     prev = cur;
     if (change == 0.0) break;
   }
+  const double march_s = std::chrono::duration<double>(clock::now() - t_march).count();
+  const auto t_newton = clock::now();
   std::vector<double> f = s.equilibrium(1.0, 0.0, 0.0), Sf;
   const std::size_t n = f.size();
   double mass0 = 0;  // the Newton solution gets the marched state's mass (round-off drifts over the run)
@@ -113,6 +120,14 @@ nlohmann::json cmd_steady(const Args& a) {
   }
   s.step(f, Sf);
   residual = max_abs_diff(Sf, f);
+  const double newton_s = std::chrono::duration<double>(clock::now() - t_newton).count();
+  // The boundaries' own stability margin: the largest |z| of the one-step operator J at the steady
+  // state (dense eigenvalues; 1 for the conserved mass of a closed domain).
+  const Eigen::MatrixXd Jd = Eigen::MatrixXd(jacobian(s, f, 1e-7));
+  Eigen::EigenSolver<Eigen::MatrixXd> es(Jd, false);
+  const Eigen::VectorXd mods = es.eigenvalues().cwiseAbs();
+  std::vector<double> sorted(mods.data(), mods.data() + mods.size());
+  std::sort(sorted.rbegin(), sorted.rend());
   const double march_dev = max_abs_diff(cur, f);
   // Velocity profile of the exact steady state along the middle column (Guo shift included).
   nlohmann::json ux = nlohmann::json::array(), rho = nlohmann::json::array();
@@ -131,7 +146,9 @@ nlohmann::json cmd_steady(const Args& a) {
           {"magic", spec.collision.magic}, {"nx", spec.nx}, {"ny", spec.ny}, {"g", g}, {"dim", n},
           {"newton_residuals", newton}, {"fixed_point_residual", residual},
           {"march_steps", steps}, {"march_last_change", change}, {"march_vs_exact", march_dev},
-          {"ux", ux}, {"rho", rho}};
+          {"ux", ux}, {"rho", rho},
+          {"march_wall_s", march_s}, {"newton_wall_s", newton_s},
+          {"spectral_radius", sorted[0]}, {"second_abs_z", sorted.size() > 1 ? sorted[1] : 0.0}};
 }
 
 }  // namespace lbde::verification

@@ -6,6 +6,7 @@ docstring states the physics, the reference and the stability criteria).
 """
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 
@@ -199,6 +200,34 @@ def heatmap(ax, cells, lams, machs, title, value_key=None, label_re=False):
     return im
 
 
+def predicted_boundary(case, lams):
+    """Ma_max(lambda) of the linear stability of the periodic operator about a uniform flow along a
+    lattice axis (verification/operator: lbde_operator boundary), for BGK and TRT (Lambda = 3/16)."""
+    import os
+    from pathlib import Path
+    env = os.environ.get("LBDE_OPERATOR")  # else next to lbde's build tree, as the operator case finds it
+    exe = Path(env) if env else Path(case.lbde).resolve().parent.parent / "verification" / "lbde_operator"
+    if not exe.is_file():
+        raise FileNotFoundError(f"lbde_operator not found at {exe} (build target lbde_operator)")
+    out = {}
+    for model, extra in (("bgk", []), ("trt", ["--magic", repr(3.0 / 16.0)])):
+        proc = subprocess.run([str(exe), "boundary", "--model", model, "--lambdas", ",".join(map(repr, lams)),
+                               "--thetas", "0", *extra], capture_output=True, text=True, timeout=1800)
+        if proc.returncode != 0:
+            raise RuntimeError(f"lbde_operator boundary failed: {proc.stderr}")
+        out[model] = {r["lambda"]: r["u_max"] / CS for r in json.loads(proc.stdout)["rows"]}
+    return out
+
+
+def overlay_boundary(ax, pred, lams, machs):
+    """The predicted boundary Ma_max(lambda) on the index axes (log-linear, clipped to the map)."""
+    g = np.log(np.asarray(machs, dtype=float))
+    ys = [float(np.interp(math.log(pred[l]), g, np.arange(len(machs)), left=-0.5, right=len(machs) - 0.5))
+          for l in lams]
+    ax.plot(range(len(lams)), ys, "k--", lw=1.2, label="linear stability boundary (operator case)")
+    ax.legend(fontsize=6, loc="upper left")
+
+
 def overlay_points(ax, pts, lams, machs, model):
     """Operating points on the index axes (log-linear interpolation between grid columns/rows)."""
     def pos(v, grid):
@@ -222,6 +251,16 @@ def study(case):
         maps[("disk", model)] = {(l, m): disk_cell(case, model, l, m, disk_scene, DISK_STEPS[mode])
                                  for l in lams for m in machs}
     regions = {k: safe_region(v, lams, machs) for k, v in maps.items()}
+    pred = predicted_boundary(case, lams)
+    # where the measured shear map and the linear prediction part: the cell's uniform flow
+    # U0 = sqrt(1 - SHEAR_FRACTION^2) u_max against the boundary of a uniform flow
+    differ = []
+    for model, _ in OPS:
+        for (l, m), c in maps[("shear", model)].items():
+            lin_stable = m * math.sqrt(1 - SHEAR_FRACTION ** 2) <= pred[model][l]
+            if lin_stable != c["stable"]:
+                differ.append(f"{model} lambda {l:g} Ma {m:g}: measured {'stable' if c['stable'] else 'unstable'}, "
+                              f"linear {'stable' if lin_stable else 'unstable'}")
     pts = operating_points(case.lbde)
     checks = []
     for label, model, lam, ma in pts:
@@ -278,6 +317,8 @@ def study(case):
             im = heatmap(ax, maps[(scene_name, model)], lams, machs, f"{label}: {cap}",
                          value_key="error" if scene_name == "shear" else None, label_re=scene_name == "disk")
             overlay_points(ax, pts, lams, machs, model)
+            if scene_name == "shear":
+                overlay_boundary(ax, pred[model], lams, machs)
         if scene_name == "shear":
             fig.colorbar(im, ax=axes, label="log10(RMS error / A after one e-folding) [-]", shrink=0.85)
         name = f"map_{scene_name}.png"
@@ -289,7 +330,9 @@ def study(case):
                "peak speed > 3 x the inflow") + "); " +
             ("colour: log10 of the RMS error against the analytic decay after one e-folding time (at most "
              f"{SHEAR_STEPS} steps), divided by A (numbers in the cells)." if scene_name == "shear" else "the numbers are the Reynolds number U_mean D / nu of the cell.")
-            + " White stars: the project's operating points of that operator."))
+            + " White stars: the project's operating points of that operator."
+            + (" Dashed: the linear stability boundary Ma_max(lambda) of the periodic operator about a uniform "
+               "flow along a lattice axis (verification/operator)." if scene_name == "shear" else "")))
     # error against run time (the harness's work-precision figure): shear-wave cells
     series = []
     for model, label in OPS:
@@ -308,6 +351,11 @@ def study(case):
         parts = [f"lambda {l:g}: Ma <= {m:g}" if m is not None else f"lambda {l:g}: none" for l, m in reg.items()]
         return "; ".join(parts)
     case.notes += [
+        "Linear prediction (verification/operator, lbde_operator boundary, theta = 0) Ma_max(lambda): "
+        + " | ".join(f"{dict(OPS)[m]}: " + ", ".join(f"{l:g}: {v:.3f}" for l, v in pred[m].items()) for m, _ in OPS)
+        + ". Shear-map cells where the measurement and the linear prediction for the cell's uniform flow U0 "
+        "differ: " + ("; ".join(differ) if differ else "none") + " (the wave's own amplitude, nonlinear "
+        "growth and the finite run make a linearly unstable cell with a small growth rate look stable).",
         "Safe regions (for each lambda, every Ma up to the stated one is stable): "
         + " | ".join(f"{'shear wave' if k[0] == 'shear' else 'disk'} {dict(OPS)[k[1]]}: {region_text(k)}"
                      for k in maps),

@@ -13,7 +13,7 @@ target_link_libraries(lbde_coupling_probe PRIVATE lbde_sim)
 # One ctest per line of cases.txt: verification.<case>, its label and timeout. The performance case
 # (label "benchmark", gate mode = `lbde_bench --smoke`: it runs and its LB state is bitwise identical
 # with 1 and 2 threads; timings never judged) needs lbde_bench.
-set(LBDE_CASE_ENV "MPLBACKEND=Agg;LBDE_COUPLING_PROBE=$<TARGET_FILE:lbde_coupling_probe>;LBDE_OPERATOR=$<TARGET_FILE:lbde_operator>;LBDE_DEM_MODES=$<TARGET_FILE:lbde_dem_modes>")
+set(LBDE_CASE_ENV "MPLBACKEND=Agg;LBDE_COUPLING_PROBE=$<TARGET_FILE:lbde_coupling_probe>;LBDE_OPERATOR=$<TARGET_FILE:lbde_operator>;LBDE_DEM_MODES=$<TARGET_FILE:lbde_dem_modes>;LBDE_ROTATING_REFERENCE=$<TARGET_FILE:lbde_rotating_reference>")
 if(TARGET lbde_bench)
   string(APPEND LBDE_CASE_ENV ";LBDE_BENCH=$<TARGET_FILE:lbde_bench>")
 endif()
@@ -56,9 +56,14 @@ set_tests_properties(verification.baseline_gate_can_fail PROPERTIES
 add_executable(lbde_operator operator/operator_main.cpp operator/solver_step.cpp operator/lattice_symbol.cpp
   operator/fluid_spec.cpp operator/spectra.cpp operator/periodic_check.cpp operator/dispersion.cpp
   operator/growth.cpp operator/steady_state.cpp)
-target_link_libraries(lbde_operator PRIVATE lbde_lb Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(lbde_operator PRIVATE lbde_lb lbde_coupling Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # lbde_dem_modes: normal modes of bonded packings (Eigen's generalized self-adjoint solver) against
 # the DE engine's critical step and its runs (dem_modes/).
 add_executable(lbde_dem_modes dem_modes/modes_main.cpp dem_modes/stiffness.cpp)
 target_link_libraries(lbde_dem_modes PRIVATE lbde_dem Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# lbde_rotating_reference: analytic transients of rotating circular walls (GSL's Bessel functions,
+# quadrature and Brent root finder) for the rotating_walls case.
+add_executable(lbde_rotating_reference rotating_walls/transient_reference.cpp)
+target_link_libraries(lbde_rotating_reference PRIVATE GSL::gsl nlohmann_json::nlohmann_json)

@@ -3,12 +3,14 @@
 Schema of result.json (shared by verification, validation and performance cases):
     {"case", "title", "kind", "reference": {"description", "source"}, "parameters": {...},
      "variants": [{"name", "rows": [{"N", "error", "observed_order", "steps", "wall_time_s",
-                                      "mlups", ...extra}]}],
+                                      "mlups", ...extra}], ["headers": {key: header or None}]}],
      "thresholds": [{"name", "value", "limit", "pass"}], "verdict": "pass"|"fail",
      "figures": [{"file", "caption"}], "mode": "gate"|"full", "generated": ISO time,
      "baseline": {"status": "compared"|"no baseline", "path", "mode", "gating", "regressions",
                   "counts": {status: n}, "entries": [{"name", "baseline", "now", "tolerance",
                   "sense", "status"}]}}   (added by cli.execute: harness/baseline.py)
+A variant's table shows only the columns that apply to it (variant_columns): a column of the
+fixed keys that no row fills is left out, and "headers" renames or hides a column.
 Files go to REPORTS/<kind>/<case>/ (e.g. reports/verification/poiseuille/).
 """
 from __future__ import annotations
@@ -82,10 +84,8 @@ def _tables(result: dict) -> list:
     out = [("Parameters", ["name", "value"],
             [[k, fmt(v)] for k, v in result["parameters"].items()])]
     for var in result["variants"]:
-        extra = [k for r in var["rows"] for k in r if k not in ROW_KEYS]
-        extra = list(dict.fromkeys(extra))
-        head = [ROW_HEAD[k] for k in ROW_KEYS] + extra
-        rows = [[fmt(r.get(k), k) for k in ROW_KEYS + tuple(extra)] for r in var["rows"]]
+        keys, head = variant_columns(var)
+        rows = [[fmt(r.get(k), k) for k in keys] for r in var["rows"]]
         out.append((f"Variant: {var['name']}", head, rows))
     base = {e["name"]: e for e in result.get("baseline", {}).get("entries", [])}
 
@@ -107,6 +107,30 @@ def _tables(result: dict) -> list:
                       e["sense"], _status_cell(e["status"], b.get("gating", True))]
                      for e in b["entries"]]))
     return out
+
+
+# Columns that make_row fills with 0 when a row has no solver run: shown only if a row has a run.
+RUN_KEYS = ("steps", "wall_time_s", "mlups")
+
+
+def variant_columns(var: dict) -> tuple:
+    """(row keys, headers) of a variant's table: only the columns that apply to it. A column of
+    ROW_KEYS is shown when some row has a value for it (not None; for the run's steps, wall time and
+    MLUPS not 0 either, which make_row writes for a row without a solver run); every other key of
+    a row is shown. var["headers"] (optional) renames a column ({"N": "threads"}) or hides it
+    ({"N": None}: e.g. an N that repeats another column or is the same on every row)."""
+    rows, names = var["rows"], var.get("headers", {})
+
+    def applies(k):
+        vals = [r.get(k) for r in rows]
+        if k in RUN_KEYS:
+            return any(v is not None and v != 0 for v in vals)
+        return any(v is not None for v in vals)
+
+    keys = [k for k in ROW_KEYS if applies(k)]
+    keys += list(dict.fromkeys(k for r in rows for k in r if k not in ROW_KEYS))
+    keys = [k for k in keys if names.get(k, k) is not None]
+    return tuple(keys), [names.get(k) or ROW_HEAD.get(k, k) for k in keys]
 
 
 def _g(v) -> str:

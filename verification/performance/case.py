@@ -100,10 +100,12 @@ def body(case):
     if smoke:
         for r in targets:
             r["target"] += " [smoke sizes: not the target's conditions]"
-    variants.append({"name": "Targets of the issue (measured, never judged)", "rows": targets})
+    variants.append({"name": "Targets of the issue (measured, never judged)", "rows": targets,
+                     "headers": {"N": None}})
     variants.append({"name": "Determinism (bitwise comparisons of the LB state, and of the disks when coupled)",
                      "rows": [{"N": c["steps"], "steps": c["steps"], "check": c["check"],
-                               "identical": c["bitwise_identical"]} for c in data["determinism"]]})
+                               "identical": c["bitwise_identical"]} for c in data["determinism"]],
+                     "headers": {"N": None}})
 
     figures.add_figures(case, data["machine"], threads, sweep, bw, scaling, dem, split)
 

@@ -56,10 +56,10 @@ def scene_rows(data, threads, periodic, periodic_share):
                 targets.append({"N": t, "target": f"HET-like, {t} thread(s): lattice part MLUPS / periodic BGK MLUPS",
                                 "measured": v, "limit": f">= {TARGET_HET_LATTICE}", "met": v >= TARGET_HET_LATTICE,
                                 "CPU-share corrected": None})  # the split's parts carry no CPU time
-    variants.append({"name": "Scenes: whole steps (N = lattice nodes; MLUPS over all nodes; wall time per step)",
-                     "rows": rows})
+    variants.append({"name": "Scenes: whole steps (MLUPS over all nodes; wall time per step)",
+                     "rows": rows, "headers": {"N": "lattice nodes", "steps": "iterations"}})
     variants.append({"name": "Step split (best per part over the repetitions; wall time = sum of the parts)",
-                     "rows": split_rows})
+                     "rows": split_rows, "headers": {"N": "lattice nodes"}})
     return variants, split, targets
 
 
@@ -82,7 +82,8 @@ def dem_rows(data):
                      "bonds per disk": counter(b, "bonds_per_disk"), "spread": spread(b),
                      "CPU share": cpu_share(b), "disk-steps/s / CPU share": rate / cpu_share(b),
                      "load1": f"{lo:.2f}..{hi:.2f}"})
-    variants.append({"name": "DEM: dense bonded packings at rest (N = disks; wall time per DE step)", "rows": rows})
+    variants.append({"name": "DEM: dense bonded packings at rest (wall time per DE step)", "rows": rows,
+                     "headers": {"N": "disks", "steps": "iterations"}})
     for t, goal in ((1, TARGET_DEM_1), (2, TARGET_DEM_2)):
         if (10000, t) in dem:
             targets.append({"N": t, "target": f"DEM 1e4 bonded disks, {t} thread(s): disk-steps/s",
@@ -119,5 +120,5 @@ def strong_scaling(data, threads, bw, periodic, dem):
                 scale(f"{name} scene", mlups(b1), mlups(b2), "MLUPS")
         for n in (1000, 10000, 100000):
             scale(f"DEM {n} disks", dem.get((n, 1)), dem.get((n, 2)), "disk-steps/s")
-    variants.append({"name": "Strong scaling 1 -> 2 threads (N = threads of the second column)", "rows": scaling})
+    variants.append({"name": "Strong scaling 1 -> 2 threads", "rows": scaling, "headers": {"N": None}})
     return variants[0], scaling

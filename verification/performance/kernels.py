@@ -33,7 +33,8 @@ def bandwidth(data, threads):
                          "load1": f"{lo:.2f}..{hi:.2f}"})
     variants = []
     variants.append({"name": "Memory bandwidth: STREAM copy, best of a pass before and a pass after the other "
-                             "measurements (N = threads; wall time per copy)", "rows": rows})
+                             "measurements (wall time per copy; iterations of the best repetition)", "rows": rows,
+                     "headers": {"N": None, "steps": "iterations"}})
     return variants[0], bw, bw_share
 
 
@@ -76,7 +77,8 @@ def periodic_kernels(data, threads, bw, bw_share):
                                     "CPU-share corrected": corr})
     variants = []
     variants.append({"name": f"Doubly periodic {n_periodic}^2 lattice, double precision "
-                             "(N = threads; wall time per step; automatic = the solver's choice)", "rows": rows})
+                             "(wall time per step; automatic = the solver's choice)", "rows": rows,
+                     "headers": {"N": "threads", "steps": "iterations"}})
     return variants[0], periodic, periodic_share, targets
 
 
@@ -95,7 +97,8 @@ def isa_rows(data, bld):
                      "MLUPS / CPU share": mlups(b) / cpu_share(b)})
     variants = []
     variants.append({"name": "Row loop instruction set in this build: the build's own (KernelIsa::baseline) "
-                             "against the run-time choice (N = nodes per side; same bits)", "rows": rows})
+                             "against the run-time choice (same bits)", "rows": rows,
+                     "headers": {"N": "nodes per side", "steps": "iterations"}})
     return variants[0]
 
 
@@ -113,5 +116,6 @@ def size_sweep(data):
                      "store": p["store"], "threads": p["threads"], "working set MiB": counter(b, "working_set_bytes") / 2**20,
                      "bytes/update": counter(b, "bytes_per_update"), "spread": spread(b), "CPU share": cpu_share(b)})
     variants = []
-    variants.append({"name": "BGK step against the lattice size (N = nodes per side)", "rows": rows})
+    variants.append({"name": "BGK step against the lattice size", "rows": rows,
+                     "headers": {"N": "nodes per side", "steps": "iterations"}})
     return variants[0], sweep

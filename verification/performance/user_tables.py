@@ -14,12 +14,13 @@ def user_tables(m):
             for r in m["side_by_side"]]
     busy = [{"N": 2, **r} for r in m["busy"]]
     variants = [
-        {"name": "Runs through lbde run (N = threads; best of the repetitions; parts from summary.json "
+        {"name": "Runs through lbde run (best of the repetitions; parts from summary.json "
                  "step_parts_ms_per_step; periodic = the doubly periodic BGK lattice of the same size, run "
-                 "in the same session)", "rows": runs},
-        {"name": "Two lbde run --threads 1 side by side, each against one alone", "rows": side},
+                 "in the same session)", "rows": runs, "headers": {"N": None}},
+        {"name": "Two lbde run --threads 1 side by side, each against one alone", "rows": side,
+         "headers": {"N": None}},
         {"name": "lbde run beside another process holding one core (a 1-thread periodic run): 2 threads "
-                 "against 1 thread", "rows": busy}]
+                 "against 1 thread", "rows": busy, "headers": {"N": None}}]
     t = []
 
     def target(text, value, limit, met):

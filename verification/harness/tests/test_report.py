@@ -76,3 +76,23 @@ def test_half_integer_resolutions_keep_their_value():
     res = {"thresholds": [], "variants": [{"name": "simple", "rows": rows}]}
     names = [f["name"] for f in bl.figures_from_result(res, bl.Policy(path=None))]
     assert "simple, N = 8.5: error" in names and not any("#2" in n for n in names), names
+
+
+def test_tables_show_only_their_own_columns():
+    # a table of timings has no error or order column; a row without a solver run has no steps,
+    # wall time or MLUPS column; "headers" renames or hides a column
+    timing = {"name": "kernels", "rows": [{"N": 1, "steps": 10, "wall_time_s": 0.5, "mlups": 300.0,
+                                           "kernel": "bgk"}], "headers": {"N": "threads", "steps": "iterations"}}
+    no_run = {"name": "exact", "rows": report.make_rows([8, 16], [1e-14, 2e-14], [None, None], with_orders=False)}
+    checks = {"name": "determinism", "rows": [{"N": 300, "steps": 300, "identical": True}], "headers": {"N": None}}
+    assert report.variant_columns(timing) == (("N", "steps", "wall_time_s", "mlups", "kernel"),
+                                             ["threads", "iterations", "wall time (s)", "MLUPS", "kernel"])
+    assert report.variant_columns(no_run) == (("N", "error"), ["N", "error"])
+    assert report.variant_columns(checks) == (("steps", "identical"), ["steps", "identical"])
+    res = report.make_result("c", "t", {"description": "d", "source": "s"}, {}, [timing, no_run, checks],
+                             [{"name": "x", "value": 0.0, "limit": "<= 1", "pass": True}], [], "gate")
+    md = report.render_markdown(res)
+    assert "| threads | iterations | wall time (s) | MLUPS | kernel |" in md
+    assert "| N | error |" in md and "| N | error | observed order" not in md
+    assert "| steps | identical |" in md
+    assert "–" not in md.split("## Thresholds")[0], md

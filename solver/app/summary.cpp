@@ -1,5 +1,7 @@
 #include "app/summary.hpp"
 
+#include <cmath>
+
 #include "io/atomic_file.hpp"
 #include "units/lattice_limits.hpp"
 
@@ -50,6 +52,17 @@ void add_result(nlohmann::json& j, const sim::RunResult& r, const sim::Model& mo
                                         "(the mean of the two-step means at t and t-1)"},
                            {"check_every", model.scene().run.check_every},
                            {"period2_amplitude", r.period2 >= 0 ? nlohmann::json(r.period2) : nlohmann::json(nullptr)}};
+    if (model.scene().run.mode == scene::RunSpec::Mode::Steady) {  // sim/steady_monitor.hpp; NaN / inf as null
+      auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      auto est = [&](const sim::SteadyEstimate& e) {
+        return nlohmann::json{{"quantity", e.quantity}, {"checks", e.checks}, {"value", num(e.value)},
+                              {"change", num(e.change)}, {"rate", num(e.rate)}, {"remaining", num(e.remaining)}, {"drift", num(e.drift)},
+                              {"period2", num(e.period2)}, {"estimate", num(e.estimate)}};
+      };
+      j["steady_check"]["quantity"] = model.scene().run.steady_quantity;  // what run.steady_tol judged
+      j["steady_check"]["iteration_error"] = est(r.steady);
+      j["steady_check"]["iteration_error_fields"] = est(r.steady_fields);
+    }
   }
   add_disk_speed(j, r, model);
   if (model.scene().run.stop_when_empty) j["emptied"] = model.emptied();  // the run ended with no free disk left

@@ -34,6 +34,7 @@ Coupler::Coupler(lb::Fluid& fluid, dem::Engine& engine, const units::UnitConvert
   // the FB node's density), instead of the links summing nine populations per FB node again.
   fluid_.keep_density(true);
   pb_->set_density(fluid_.density());
+  pb_->set_wall_density_rho0(opt.wall_density_rho0);
 }
 
 void Coupler::sync_geometry() {

@@ -32,6 +32,7 @@ struct CouplingOptions {
   long substeps = 1;            // DE steps per LB step: dt_LB = n dt_DE (paper 2.3)
   bool force_dt = false;        // accept a DE step above the critical one
   BounceBack bounce_back = BounceBack::simple;  // Ladd (paper eq. 6) or Bouzidi et al. (2001)
+  bool wall_density_rho0 = false;  // the moving-wall term's alpha with rho0 instead of the FB node's density
   // Periodic fluid axes. Disks are mapped inside the lattice only (no images across a periodic side):
   // map() refuses a disk that reaches the first or last node column (row) of a periodic axis.
   bool periodic_x = false, periodic_y = false;

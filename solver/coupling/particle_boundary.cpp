@@ -355,7 +355,9 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
       stq += rx * Fy - ry * Fx;
     }
   };
-  if (density_)  // the FB node's padded index is a - opp(k) n (BoundaryLink::a)
+  if (wall_rho0_)  // coupling.wall_density = "rho0": alpha = 3 w_k rho0 C^2, rho0 = 1 in lattice units (Ladd 1994)
+    links_loop([](const HotLink&) { return 1.0; });
+  else if (density_)  // the FB node's padded index is a - opp(k) n (BoundaryLink::a)
     links_loop([this](const HotLink& L) { return density_[L.a - fb_of_a_[L.k]]; });
   else
     links_loop([rho](const HotLink& L) { return rho[L.node]; });

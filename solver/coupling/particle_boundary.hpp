@@ -68,6 +68,9 @@ class ParticleBoundary final : public lb::RowFusedBoundary {
   // the node's populations (the same density up to round-off: the collision conserves mass).
   // nullptr (default): sum them.
   void set_density(const double* rho) { density_ = rho; }
+  // alpha of the moving-wall term with rho0 (lattice 1, Ladd 1994's incompressible form) instead of
+  // the FB node's density (paper eq. 6, the default).
+  void set_wall_density_rho0(bool on) { wall_rho0_ = on; }
   // Links of the last rebuild that fell back to simple bounce-back (bouzidi only).
   std::size_t fallback_links() const { return fallbacks_; }
   // Force and torque on each disk from the last step's links (before the two-step average).
@@ -137,6 +140,7 @@ class ParticleBoundary final : public lb::RowFusedBoundary {
   std::size_t fb_of_a_[lb::D2Q9::Q] = {};   // opp(k) x padded size: HotLink::a minus the FB node's index
   std::size_t fallbacks_ = 0;
   const double* density_ = nullptr;
+  bool wall_rho0_ = false;  // set_wall_density_rho0
   std::vector<double> fx_, fy_, tq_;
   double link_mass_ = 0;
   double apply_s_ = 0;

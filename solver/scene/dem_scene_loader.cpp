@@ -234,6 +234,7 @@ void read_coupling(TomlReader& r, Scene& sc) {
   r.require(c.substeps >= 0, "coupling.substeps", "must be >= 0 (0: automatic)");
   c.average_two_steps = r.boolean("coupling.average_two_steps", true);
   c.bounce_back = r.choice("coupling.bounce_back", BounceBack::simple);
+  c.wall_density_rho0 = r.string("coupling.wall_density", "local", {"local", "rho0"}) == "rho0";
   c.thickness = r.number("coupling.thickness", sc.dem.thickness);
   r.require(c.thickness > 0, "coupling.thickness", "must be > 0");
   // Disks the lattice cannot carry (verification/stability, hard cases). C = h / dt = 3 nu / ((lambda - 1/2) h).

@@ -107,6 +107,13 @@ const std::vector<KeySpec>& key_registry() {
       {"coupling.bounce_back", "string", "-", "\"simple\"",
        "Disk boundaries: \"simple\" (Ladd's bounce-back, wall at the link middle, paper eq. 6) or \"bouzidi\" "
        "(interpolated bounce-back, Bouzidi, Firdaouss & Lallemand 2001, wall at the exact circle crossing)."},
+      {"coupling.wall_density", "string", "-", "\"local\"",
+       "Density in alpha = 3 w_k rho C^2 of the disks' moving-wall term -2 alpha V_b . e_k (paper eq. 6): "
+       "\"local\" (the paper's: the fluid node's density) or \"rho0\" (the reference density, the common "
+       "incompressible form of Ladd 1994). With rho0 and simple bounce-back the terms of a mirror-symmetric link "
+       "set cancel and a closed box keeps its fluid mass (a disk rotating in a periodic box: 3e-13; local: "
+       "+2.6e-4 over 5040 steps, growing at a steady rate); Bouzidi's interpolation exchanges mass with "
+       "either (verification/disk_torque)."},
       {"coupling.thickness", "float", "m", "dem.thickness",
        "Depth that turns the 2D force per unit depth into the DEM force (one converter, sim/model.cpp)."},
       // [run]
@@ -122,6 +129,17 @@ const std::vector<KeySpec>& key_registry() {
        "(steady_check) gives the amplitude of that mode at the stop, period2_amplitude = "
        "max|u(t) - u(t-1)| / 2 / max|m(t)|; the output fields keep it (output.mean_last averages it out)."},
       {"run.check_every", "integer", "-", "100", "Steps between two steady-state checks."},
+      {"run.steady_quantity", "string", "-", "\"fields\"",
+       "What run.steady_tol judges. \"fields\": the filtered field residual above. \"torque\" (the disks' "
+       "hydrodynamic torques) or \"column_flux\" (F_i = sum_j rho u_x of each node column): the estimated "
+       "iteration error of the final value, remaining + period2, relative to max|torque| or to the mean flux. "
+       "The changes d_k of the 1-2-1 filtered quantity between checks are taken as a geometric transient plus a "
+       "constant drift; their second differences give its rate r (the larger of the last two ratios) and "
+       "remaining = |dd_k| r^2 / (1 - r)^2 (10 |dd_k| while r >= 1); period2 = max|q(t) - 2 q(t-1) + q(t-2)| / 4 "
+       "is the period-2 mode the final state keeps (Ferziger & Peric 2002, sec. 5.7). Stops from the 5th check "
+       "on; summary.json steady_check.iteration_error gives the figures and the drift per check (a quantity "
+       "that never settles), iteration_error_fields the same for the velocity field (for \"fields\" too, "
+       "reported, not judged). Not kept by a checkpoint: a resumed run starts the quantity's history afresh."},
       {"run.max_steps", "integer", "-", "10000000",
        "Step limit of a steady run; reaching it ends the run with converged = false."},
       {"run.divergence_every", "integer", "-", "200", "Steps between two scans for non-finite or runaway states."},

@@ -45,6 +45,7 @@ struct RunSpec {
   double time = 0;
   double steady_tol = 0;
   long long check_every = 100;
+  std::string steady_quantity = "fields";  // what run.steady_tol judges: fields | torque | column_flux
   long long max_steps = 10000000;
   int threads = 0;
   long long divergence_every = 200;
@@ -112,6 +113,7 @@ struct CouplingSpec {
   bool average_two_steps = true;
   double thickness = 0;    // m; 0: dem.thickness
   BounceBack bounce_back = BounceBack::simple;
+  bool wall_density_rho0 = false;  // coupling.wall_density = "rho0": alpha of the moving-wall term with rho0
 };
 
 struct Scene {

@@ -184,6 +184,7 @@ void read_run(TomlReader& r, RunSpec& run) {
     r.require(run.steady_tol > 0, "run.steady_tol", "must be > 0 (got " + fmt(run.steady_tol) + ")");
     run.check_every = r.integer("run.check_every", 100);
     r.require(run.check_every >= 1, "run.check_every", "must be >= 1");
+    run.steady_quantity = r.string("run.steady_quantity", "fields", {"fields", "torque", "column_flux"});
     run.max_steps = r.integer("run.max_steps", 10000000);
     r.require(run.max_steps >= 1, "run.max_steps", "must be >= 1");
   }
@@ -262,6 +263,8 @@ Scene load_scene_table(toml::table root, const std::string& file, const std::vec
   if (sc.dem.present) read_dem(r, sc);
   if (sc.dem.present && sc.has_fluid) read_coupling(r, sc);
   read_run(r, sc.run);
+  r.require(sc.run.steady_quantity != "torque" || (sc.dem.present && sc.has_fluid), "run.steady_quantity",
+            "\"torque\" watches the hydrodynamic torque on the disks: the scene has no disks in a fluid");
   if (!sc.has_fluid)
     r.require(sc.run.mode != RunSpec::Mode::Steady, "run.steady_tol", "a DEM-only scene has no steady-state test; give run.steps or run.time");
   if (!sc.dem.present)

@@ -34,6 +34,7 @@ Model::Model(const scene::Scene& sc, int threads) : scene_(sc) {
     opt.average_two_steps = sc.coupling.average_two_steps;
     opt.bounce_back = sc.coupling.bounce_back == scene::BounceBack::bouzidi ? coupling::BounceBack::bouzidi : coupling::BounceBack::simple;
     opt.force_dt = sc.dem.force_dt;
+    opt.wall_density_rho0 = sc.coupling.wall_density_rho0;
     const auto crit = engine_->critical_time_step();
     long n = long(sc.coupling.substeps);
     // Fewest sub-steps with dt_LB / n <= safety x critical step (paper 2.3: dt = n dt_DE).

@@ -221,6 +221,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     st.started = true;
   }
   ProgressReport progress(opt, "");
+  SteadyMonitor monitor(model, run);  // run.steady_quantity: what the steady check stops on
   while (model.steps() < target && !st.main_done) {
     const auto ts = Clock::now();
     try {
@@ -246,12 +247,15 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
     if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);
     check_disks(model, res);  // every step: O(disks), negligible against the LB step
     if (model.emptied()) last = true;  // run.stop_when_empty: no free disk left, nothing can move any more
+    if (check) monitor.observe(model, s);
     if (check && s % check == 0) {
       model.fluid()->fields(now);
       res.residual = steady_residual(now, st.prev1, st.prev2, st.before, res.period2);
       std::swap(now, st.before);
       if (!std::isfinite(res.residual)) check_state(model);
-      if (res.residual < run.steady_tol) {
+      const bool steady = monitor.check(res.residual, res.period2, run.steady_tol);
+      res.steady = monitor.estimate(), res.steady_fields = monitor.fields_estimate();
+      if (steady) {
         res.converged = true;
         last = true;
       }

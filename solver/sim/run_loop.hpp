@@ -12,6 +12,7 @@
 #include "sim/model.hpp"
 #include "sim/reporters.hpp"
 #include "sim/snapshot.hpp"
+#include "sim/steady_monitor.hpp"
 
 namespace lbde::sim {
 
@@ -30,6 +31,7 @@ struct RunResult {
   // first step and disk at which it reached units::kMaxDiskSpeed (-1: never).
   double disk_speed_max = 0;
   long long disk_fast_step = -1, disk_fast_disk = -1;
+  SteadyEstimate steady, steady_fields;  // steady runs: estimated iteration errors at the last check (sim/steady_monitor.hpp)
 };
 
 // A run that went numerically wrong: where, what, and what to change.

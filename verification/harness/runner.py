@@ -137,13 +137,16 @@ def build_command(lbde: Path, scene: Path, out: Path, settings: dict | None,
 
 def run_scene(lbde: Path, scene: Path, out: Path, settings: dict | None = None,
               threads: int | None = None, load_fields: bool = True,
-              timeout_s: float | None = 3600.0) -> SolverRun:
-    """Run one scene with overrides; return its summary and final fields."""
+              timeout_s: float | None = 3600.0, unsets=()) -> SolverRun:
+    """Run one scene with overrides (`--unset KEY` for each of unsets first); return its summary
+    and final fields."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if threads is None and os.environ.get("LBDE_THREADS"):
         threads = int(os.environ["LBDE_THREADS"])
     cmd = build_command(Path(lbde), Path(scene), out, settings, threads)
+    for u in unsets:
+        cmd += ["--unset", u]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
     if proc.returncode != 0:
         meaning = EXIT_MEANING.get(proc.returncode, "unexpected status")

@@ -1,0 +1,118 @@
+"""Error budget of each judged figure: discretization, iteration and round-off error side by side.
+
+ASME V&V 20-2009 (sec. 2-4, numerical uncertainty) and Roy & Oberkampf, Verification and Validation
+in Scientific Computing (2010), ch. 7-8, separate the numerical error of a figure into its
+discretization error (the mesh), its iteration error (a steady run stopped before it settled) and
+its round-off error (finite precision), and require the iteration and round-off errors to be far
+below the discretization error before a figure and its observed order are used.
+
+    b = Budget()
+    b.add("(a) L2 error at lx/2", N, value, discretization=err, source="analytic",
+          iteration=it, roundoff=ro)          # ro None: not measured for this figure
+    case.variants.append(b.variant())         # the table, one row per figure
+    case.thresholds.append(b.threshold())     # fails when an iteration error is out of budget
+
+Each figure's iteration error is allowed ITERATION_FRACTION (1 %) of its discretization error, or an
+absolute floor near round-off where the discretization error is itself zero in exact arithmetic (a
+quantity the scheme conserves or imposes exactly: a column flux, an inlet value); the threshold is
+max over figures of iteration error / allowance <= 1.
+
+Where no analytic reference exists, the discretization error comes from Richardson extrapolation
+and Roache's grid convergence index (Roache, Verification and Validation in Computational Science and
+Engineering, 1998, ch. 5; Roache, J. Fluids Eng. 116 (1994) 405): gci().
+"""
+from __future__ import annotations
+
+import math
+
+from . import thresholds as th
+
+ITERATION_FRACTION = 0.01  # ASME V&V 20 / Roy & Oberkampf: iteration error far below discretization error
+ROUNDOFF_PERTURBATION = 1e-14  # relative perturbation of the driving input of a round-off run (~45 ulp)
+
+
+def richardson(f_fine: float, f_medium: float, ratio: float, order: float) -> float:
+    """Richardson extrapolant f_inf = f_1 + (f_1 - f_2) / (r^p - 1) (Roache 1998, eq. 5.4.1)."""
+    return f_fine + (f_fine - f_medium) / (ratio**order - 1.0)
+
+
+def gci(f_fine: float, f_medium: float, ratio: float, order: float, safety: float = 1.25) -> float:
+    """Fine-grid GCI = Fs |(f_2 - f_1) / f_1| / (r^p - 1), relative (Roache 1998, eq. 5.6.1);
+    Fs = 1.25 for a three-grid study with observed p, 3 for two grids."""
+    return safety * abs((f_medium - f_fine) / f_fine) / (ratio**order - 1.0)
+
+
+def tail_estimate(values) -> tuple:
+    """Remaining change of a sampled sequence (equal intervals) from the geometric rate of its
+    successive changes: (remaining, rate); remaining = |d_k| r / (1 - r), r the larger of the last
+    two ratios |d_k / d_k-1| (Ferziger & Peric 2002, sec. 5.7); 10 |d_k| when r >= 1 (the rule of
+    solver/sim/steady_monitor.cpp)."""
+    v = [float(x) for x in values]
+    if len(v) < 4:
+        return math.inf, math.nan
+    d = [abs(b - a) for a, b in zip(v, v[1:])]
+    ratios = [d[k] / d[k - 1] if d[k - 1] > 0 else math.nan for k in range(len(d) - 2, len(d))]
+    r = max(ratios) if all(math.isfinite(x) for x in ratios) else math.nan
+    if math.isfinite(r) and r < 1.0:
+        return d[-1] * r / (1.0 - r), r
+    return 10.0 * d[-1], r
+
+
+def steady_iteration_error(summary: dict, key: str = "iteration_error") -> float:
+    """The solver's estimate of a steady run's iteration error (summary.json steady_check, relative
+    to the watched quantity's scale); inf when it has none."""
+    e = (summary.get("steady_check") or {}).get(key) or {}
+    v = e.get("estimate")
+    return math.inf if v is None else float(v)
+
+
+class Budget:
+    def __init__(self, fraction: float = ITERATION_FRACTION):
+        self.fraction, self.rows = fraction, []
+
+    def add(self, figure: str, n, value: float, discretization: float, source: str, iteration: float,
+            roundoff: float | None = None, floor: float = 0.0) -> dict:
+        """One figure: its value, its discretization error (and where it comes from), its estimated
+        iteration error, its round-off floor (None: not measured) and the absolute floor of its
+        iteration allowance (for figures exact in exact arithmetic)."""
+        allowance = max(self.fraction * abs(discretization), floor)
+        ratio = iteration / allowance if allowance > 0 else math.inf
+        row = {"N": n, "figure": figure, "value": float(value), "discretization_error": float(discretization),
+               "discretization from": source, "iteration_error": float(iteration),
+               "roundoff_floor": None if roundoff is None else float(roundoff),
+               "iteration allowance": allowance, "iteration / allowance": ratio,
+               "iteration / discretization": iteration / abs(discretization) if discretization else None,
+               "within budget": bool(ratio <= 1.0)}
+        self.rows.append(row)
+        return row
+
+    def variant(self, name: str = "Error budget of the judged figures") -> dict:
+        return {"name": f"{name} (iteration allowance = max({self.fraction:g} x discretization error, floor); "
+                        "round-off floor = |figure - figure of a run with its driving input perturbed by "
+                        f"{ROUNDOFF_PERTURBATION:g}, same steps|)", "rows": self.rows}
+
+    def worst(self) -> float:
+        return max((r["iteration / allowance"] for r in self.rows), default=math.nan)
+
+    def threshold(self) -> dict:
+        return th.at_most(f"error budget: max over {len(self.rows)} figures of iteration error / "
+                          f"max({self.fraction:g} x discretization error, floor)", self.worst(), 1.0)
+
+    def roundoff_threshold(self) -> dict:
+        """Round-off below the discretization error too (where measured): max round-off / allowance."""
+        v = [r["roundoff_floor"] / r["iteration allowance"] for r in self.rows
+             if r["roundoff_floor"] is not None and r["iteration allowance"] > 0]
+        return th.at_most("error budget: max over figures with a round-off run of round-off floor / "
+                          f"max({self.fraction:g} x discretization error, floor)", max(v, default=math.nan), 1.0)
+
+
+STEADY_KEYS = ("run.steady_tol", "run.check_every", "run.max_steps", "run.steady_quantity")
+
+
+def fixed_step_settings(run, scene: dict, settings: dict) -> tuple:
+    """(settings, unsets) that repeat a steady run as a fixed-step run of the same step count (a
+    round-off run must not stop elsewhere: its difference would hold iteration error too): the
+    steady keys of the scene file (scene: runner.read_scene) unset, those of settings dropped."""
+    s = {k: v for k, v in settings.items() if k not in STEADY_KEYS}
+    s["run.steps"] = int(run.summary["steps"])
+    return s, tuple(k for k in STEADY_KEYS if k.split(".", 1)[1] in scene.get("run", {}))

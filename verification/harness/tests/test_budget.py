@@ -1,0 +1,42 @@
+import math
+
+from harness import budget
+
+
+def test_richardson_and_gci_of_a_second_order_sequence():
+    # f(h) = 1 + h^2 at h = 0.4, 0.2, 0.1: extrapolant 1, observed order 2
+    f3, f2, f1 = 1.16, 1.04, 1.01
+    p = math.log2((f3 - f2) / (f2 - f1))
+    assert abs(p - 2.0) < 1e-12
+    assert abs(budget.richardson(f1, f2, 2.0, p) - 1.0) < 1e-12
+    assert abs(budget.gci(f1, f2, 2.0, p) - 1.25 * 0.03 / 1.01 / 3.0) < 1e-15
+
+
+def test_tail_estimate_recovers_the_remaining_change_of_a_geometric_sequence():
+    q = [2.0 - 0.5**k for k in range(8)]  # limit 2, changes halve
+    rem, rate = budget.tail_estimate(q)
+    assert abs(rate - 0.5) < 1e-12 and abs(rem - (2.0 - q[-1])) < 1e-12
+    rem, rate = budget.tail_estimate([1.0, 1.0 + 1e-3, 1.0, 1.0 + 1e-3, 1.0])  # not contracting
+    assert abs(rem - 1e-2) < 1e-12 and rate >= 1.0
+    assert budget.tail_estimate([1.0, 2.0])[0] == math.inf
+
+
+def test_budget_threshold_fails_when_iteration_error_exceeds_one_percent():
+    b = budget.Budget()
+    b.add("error N=16", 16, 1e-3, discretization=1e-3, source="analytic", iteration=5e-6)
+    b.add("flux", 16, 3e-11, discretization=0.0, source="exact", iteration=2e-11, floor=1e-10)
+    t = b.threshold()
+    assert t["pass"] and abs(t["value"] - 0.5) < 1e-12
+    b.add("error N=32", 32, 2.5e-4, discretization=2.5e-4, source="analytic", iteration=5e-6)  # 2 % of it
+    t = b.threshold()
+    assert not t["pass"] and abs(t["value"] - 2.0) < 1e-12
+    assert b.rows[-1]["within budget"] is False and b.rows[0]["within budget"] is True
+    b.add("no estimate", 64, 1e-4, discretization=1e-4, source="analytic", iteration=math.inf)
+    assert not b.threshold()["pass"]
+
+
+def test_steady_iteration_error_reads_summary():
+    s = {"steady_check": {"iteration_error": {"estimate": 3e-9}, "iteration_error_fields": {"estimate": None}}}
+    assert budget.steady_iteration_error(s) == 3e-9
+    assert budget.steady_iteration_error(s, "iteration_error_fields") == math.inf
+    assert budget.steady_iteration_error({}) == math.inf

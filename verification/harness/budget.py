@@ -86,10 +86,11 @@ class Budget:
         self.rows.append(row)
         return row
 
-    def variant(self, name: str = "Error budget of the judged figures") -> dict:
+    def variant(self, name: str = "Error budget of the judged figures",
+                perturbation: str = f"{ROUNDOFF_PERTURBATION:g}") -> dict:
         return {"name": f"{name} (iteration allowance = max({self.fraction:g} x discretization error, floor); "
                         "round-off floor = |figure - figure of a run with its driving input perturbed by "
-                        f"{ROUNDOFF_PERTURBATION:g}, same steps|)", "rows": self.rows}
+                        f"{perturbation} (relative), same steps|)", "rows": self.rows}
 
     def worst(self) -> float:
         return max((r["iteration / allowance"] for r in self.rows), default=math.nan)
@@ -99,11 +100,13 @@ class Budget:
                           f"max({self.fraction:g} x discretization error, floor)", self.worst(), 1.0)
 
     def roundoff_threshold(self) -> dict:
-        """Round-off below the discretization error too (where measured): max round-off / allowance."""
-        v = [r["roundoff_floor"] / r["iteration allowance"] for r in self.rows
-             if r["roundoff_floor"] is not None and r["iteration allowance"] > 0]
-        return th.at_most("error budget: max over figures with a round-off run of round-off floor / "
-                          f"max({self.fraction:g} x discretization error, floor)", max(v, default=math.nan), 1.0)
+        """Round-off far below the discretization error too: max round-off / (1 % x discretization
+        error) over the figures with a round-off run and a discretization error (a figure exact in
+        exact arithmetic is itself round-off: its own threshold judges it)."""
+        v = [r["roundoff_floor"] / (self.fraction * abs(r["discretization_error"])) for r in self.rows
+             if r["roundoff_floor"] is not None and r["discretization_error"]]
+        return th.at_most(f"error budget: max over {len(v)} figures with a round-off run of round-off floor / "
+                          f"({self.fraction:g} x discretization error)", max(v, default=math.nan), 1.0)
 
 
 STEADY_KEYS = ("run.steady_tol", "run.check_every", "run.max_steps", "run.steady_quantity")

@@ -36,6 +36,20 @@ Thresholds (named constants below); N = ny = 8, 16, 32 (gate) and 64 (full)
     (b) inlet u_x and u_y errors <= INLET_LIMIT = 1e-12 at every N; downstream errors at lx/2
         and at the outlet-adjacent column <= ERROR_LIMIT_N32 = 1 % at N = 32 (the limit of (a)).
     every steady run converged.
+    Error budget (harness/budget.py; ASME V&V 20, Roy & Oberkampf 2010): for every L2 error, inlet
+    error and column-flux deviation at every N, the discretization error (against the analytic
+    profile; 0 for the flux, which the exact steady scheme keeps constant, and for the imposed inlet
+    values), the estimated iteration error and the round-off floor side by side; iteration error
+    <= max(1 % of the discretization error, FLUX_ITERATION_FLOOR = 1e-10 for the flux,
+    1e-14 for the inlet) for every figure, and the round-off floor within the same allowance.
+
+Steady state
+    Both scenes stop on the column mass flux (run.steady_quantity = "column_flux",
+    steady_tol = 3e-11): the solver extrapolates the remaining change of F_i from the geometric rate of
+    its changes between checks and adds the period-2 mode the final fields keep (SCENE_KEYS.md). The
+    estimated iteration error of a flux deviation is twice that (F_i and the mean each move by it); of
+    an L2 error of u_x, the velocity field's estimate x max|u| / rms(u_ref) (summary.json
+    steady_check.iteration_error_fields); of the imposed inlet values 0.
 """
 import sys
 from pathlib import Path
@@ -44,7 +58,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -60,9 +74,17 @@ N_ERROR_CHECK = 32
 FLUX_LIMIT = 1e-8                # steady mass conservation column to column
 PRESSURE_LINEARITY_LIMIT = 1e-3  # max |p - linear fit| / dP along the centre line
 INLET_LIMIT = 1e-12              # Zou-He velocity inlet imposes the node values exactly
+# Error budget (harness/budget.py): iteration error <= 1 % of the discretization error; the column
+# flux is constant in the exact steady LB solution (the scheme conserves mass node by node), so its
+# discretization error is zero and its iteration error gets 1 % of its limit, near round-off.
+FLUX_ITERATION_FLOOR = 0.01 * FLUX_LIMIT
+# Round-off runs: the driving perturbed by a relative eps, the same step count. The velocity inlet's
+# U (lattice ~1e-4) takes harness/budget.py's 1e-14; dP moves the lattice density 1 + O(1e-7) only,
+# so its perturbation must be ~1e-9 to reach the density's last bit (1e-9 x 1e-7 = 1e-16).
+EPS_DP = 2.0**-30
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Steady u_x against the incompressible plane Poiseuille profile: (a) pressure "
@@ -106,6 +128,23 @@ def two_step_mean(run):
     return runner.Fields.from_csv(run.out / "fields_mean.csv", run.lattice["nx"], run.lattice["ny"])
 
 
+def iteration_errors(run, u_ref):
+    """Estimated iteration errors of the figures of a run (summary.json steady_check, the solver's
+    geometric extrapolation, sim/steady_monitor.hpp): a relative L2 error of u_x changes by at most
+    max|du| / rms(u_ref), i.e. the velocity field's estimate x max|u| / rms(u_ref); a flux deviation
+    max|F_i - mean F| / mean F by at most twice the flux's (each F_i and the mean move by it); over
+    the two-step mean the period-2 part cancels, which leaves twice the remaining change."""
+    s = run.summary
+    if not s.get("steady_check"):  # a fixed-step run (the round-off runs): no estimate
+        return {}
+    u_max = float(np.max(np.hypot(run.fields.ux, run.fields.uy)))
+    it_u = budget.steady_iteration_error(s, "iteration_error_fields") * u_max / float(np.sqrt(np.mean(u_ref**2)))
+    q = s["steady_check"]["iteration_error"]
+    flux = 2.0 * budget.steady_iteration_error(s) if q["quantity"] == "column_flux" else float("inf")
+    mean2 = 2.0 * q["remaining"] if q["quantity"] == "column_flux" and q["remaining"] is not None else float("inf")
+    return {"iteration_error_u": it_u, "iteration_error_flux": flux, "iteration_error_flux_mean2": mean2}
+
+
 def measure_pressure(run, dp, rho0, nu, height):
     f, h, nx = run.fields, run.lattice["h"], run.lattice["nx"]
     leff = (nx - 1) * h
@@ -116,7 +155,8 @@ def measure_pressure(run, dp, rho0, nu, height):
             "flux_dev": flux_deviation(f)[0],
             "p_linear_dev": analysis.max_deviation_from_line(f.x[0], p_c) / dp,
             "drho_over_rho0": float((f.rho.max() - f.rho.min()) / rho0),
-            "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged"))}
+            "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged")),
+            **iteration_errors(run, u_ref)}
 
 
 def measure_velocity(run, u_peak, height):
@@ -131,8 +171,9 @@ def measure_velocity(run, u_peak, height):
             # the same over the two-step mean after the stop (output.mean_last = 2): the period-2 mode,
             # which the impulsive inlet start excites and the final fields keep, averages out
             "flux_dev_mean2": flux_deviation(two_step_mean(run))[0],
-            "period2_amplitude": run.summary["steady_check"]["period2_amplitude"],
-            "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged"))}
+            "period2_amplitude": (run.summary.get("steady_check") or {}).get("period2_amplitude"),
+            "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged")),
+            **iteration_errors(run, u_ref)}
 
 
 def initial_pressure(dp, nx, h):
@@ -147,19 +188,43 @@ def body(case):
     dp = sp["boundary"]["left"]["pressure"] - sp["boundary"]["right"]["pressure"]
     u_peak = sv["boundary"]["left"]["velocity"][0]
     ns = RESOLUTIONS[case.mode]
-    runs_p, runs_v, m_p, m_v = [], [], [], []
+    runs_p, runs_v, m_p, m_v, ro_p, ro_v = [], [], [], [], [], []
+    eps = budget.ROUNDOFF_PERTURBATION
+    p_left, p_right = sp["boundary"]["left"]["pressure"], sp["boundary"]["right"]["pressure"]
+
+    def roundoff(m, m2):
+        return {k: abs(m2[k] - m[k]) for k in m if isinstance(m[k], float) and isinstance(m2.get(k), float)}
+
     for n in ns:
         h = height / n
-        p0, grad = initial_pressure(dp, int(round(lx / h)), h)
-        r = runner.run_scene(case.lbde, SCENE_P, case.work / "pressure" / f"N{n}",
-                             {"domain.ny": n, "fluid.pressure": p0, "fluid.pressure_gradient": grad},
-                             threads=case.threads)
-        runs_p.append(r)
-        m_p.append(measure_pressure(r, dp, rho0, nu, height))
-        r = runner.run_scene(case.lbde, SCENE_V, case.work / "velocity" / f"N{n}", {"domain.ny": n},
-                             threads=case.threads)
-        runs_v.append(r)
-        m_v.append(measure_velocity(r, u_peak, height))
+        settings = {"domain.ny": n}
+        for dp_n, tag in ((dp, ""), (dp * (1.0 + EPS_DP), "_roundoff")):
+            p0, grad = initial_pressure(dp_n, int(round(lx / h)), h)
+            s = {**settings, "fluid.pressure": p0, "fluid.pressure_gradient": grad,
+                 "boundary.left.pressure": p_right + dp_n}
+            unsets = ()
+            if tag:  # the same run with dP perturbed by eps and the same step count: round-off
+                s, unsets = budget.fixed_step_settings(runs_p[-1], sp, s)
+            r = runner.run_scene(case.lbde, SCENE_P, case.work / "pressure" / f"N{n}{tag}", s,
+                                 threads=case.threads, unsets=unsets)
+            m = measure_pressure(r, dp_n, rho0, nu, height)
+            if tag:
+                ro_p.append(roundoff(m_p[-1], m))
+            else:
+                runs_p.append(r)
+                m_p.append(m)
+        for u_n, tag in ((u_peak, ""), (u_peak * (1.0 + eps), "_roundoff")):
+            s, unsets = {**settings, "boundary.left.velocity": [u_n, 0.0]}, ()
+            if tag:
+                s, unsets = budget.fixed_step_settings(runs_v[-1], sv, s)
+            r = runner.run_scene(case.lbde, SCENE_V, case.work / "velocity" / f"N{n}{tag}", s,
+                                 threads=case.threads, unsets=unsets)
+            m = measure_velocity(r, u_n, height)
+            if tag:
+                ro_v.append(roundoff(m_v[-1], m))
+            else:
+                runs_v.append(r)
+                m_v.append(m)
 
     def rows(meas, runs):
         return report.make_rows(ns, [m["error"] for m in meas], runs,
@@ -188,6 +253,26 @@ def body(case):
         th.equal_to("steady runs that did not reach steady_tol",
                     sum(not m["converged"] for m in m_p + m_v), 0),
     ]
+    bud = budget.Budget()
+    exact = "exact: 0 (the steady scheme conserves mass node by node)"
+    for n, m, ro in zip(ns, m_p, ro_p):
+        bud.add("(a) relative L2 error of u_x at lx/2", n, m["error"], m["error"], "analytic (plane Poiseuille)",
+                m["iteration_error_u"], ro.get("error"))
+        bud.add("(a) column mass-flux deviation", n, m["flux_dev"], 0.0, exact, m["iteration_error_flux"],
+                ro.get("flux_dev"), floor=FLUX_ITERATION_FLOOR)
+    for n, m, ro in zip(ns, m_v, ro_v):
+        bud.add("(b) relative L2 error of u_x at lx/2", n, m["error"], m["error"], "analytic (parabola)",
+                m["iteration_error_u"], ro.get("error"))
+        bud.add("(b) relative L2 error at the outlet-adjacent column", n, m["err_outlet_adjacent"],
+                m["err_outlet_adjacent"], "analytic (parabola)", m["iteration_error_u"], ro.get("err_outlet_adjacent"))
+        bud.add("(b) inlet column max|u_x - imposed| / U", n, m["inlet_ux_err"], 0.0,
+                "exact: 0 (imposed at every step)", 0.0, ro.get("inlet_ux_err"), floor=0.01 * INLET_LIMIT)
+        bud.add("(b) column mass-flux deviation, final fields", n, m["flux_dev"], 0.0, exact,
+                m["iteration_error_flux"], ro.get("flux_dev"), floor=FLUX_ITERATION_FLOOR)
+        bud.add("(b) column mass-flux deviation, two-step mean", n, m["flux_dev_mean2"], 0.0, exact,
+                m["iteration_error_flux_mean2"], ro.get("flux_dev_mean2"), floor=FLUX_ITERATION_FLOOR)
+    thr += [bud.threshold(), bud.roundoff_threshold()]
+    variants.append(bud.variant(perturbation=f"{EPS_DP:.3g} (dP, variant a), {eps:g} (U, variant b)"))
     k = 1 if len(ns) > 1 else 0
     rp, rv = runs_p[k], runs_v[k]
     y_fine = np.linspace(0.0, height, 201)
@@ -259,11 +344,18 @@ def body(case):
         "D2Q9 implementation), so it is a property of the scheme and not of this solver; the "
         "column-flux threshold is what rejects it.",
         "Variant (b) starts impulsively (the inlet velocity from the first step), which excites the "
-        "period-2 staggered mode; the steady-state check does not see it (filtered fields) and the final "
-        "fields keep it, so `flux_dev` of (b) measures that mode (its amplitude relative to max|u|: "
-        "`period2_amplitude`, from summary.json) more than the steady flux. `flux_dev_mean2` is the same "
-        "deviation over the mean of the two steps after the stop (output.mean_last = 2 in "
-        "zouhe_velocity.toml), in which the mode cancels: the column flux of the steady state.",
+        "period-2 staggered mode; the field residual of the filtered steady check does not see it, and "
+        "a run stopped on it keeps the mode in its final fields (column flux deviation 1.3e-7 at N = 32, "
+        "30003 steps). The runs stop instead on the column flux itself: its estimated iteration error "
+        "(the transient left plus the period-2 amplitude, `iteration_error_flux` = twice the solver's "
+        "estimate) below 2 x steady_tol, which the mode must have decayed to (`period2_amplitude`). "
+        "`flux_dev_mean2` is the same deviation over the mean of the two steps after the stop "
+        "(output.mean_last = 2), in which the mode cancels.",
+        "Round-off floor: each run is repeated with the same step count and its driving perturbed by a "
+        "relative eps (dP by 2^-30, since the lattice density is 1 + O(1e-7); U by 1e-14): the change of "
+        "each figure is its sensitivity to round-off. The flux deviation of the steady state (about "
+        "3e-11 at N = 32, 1.2e-10 at N = 64) is itself round-off (its exact value is 0) but moves far "
+        "less than that under the perturbation: a systematic rounding of the column sums, not noise.",
         "The compressible LB solution has rho u constant along the channel, so u and the "
         "pressure slope vary with the density by O(dP/(rho0 c_s^2)); that ratio (column "
         "`drho_over_rho0`) falls as 1/N^2 under diffusive scaling, so it does not spoil the order.",

@@ -40,3 +40,13 @@ def test_steady_iteration_error_reads_summary():
     assert budget.steady_iteration_error(s) == 3e-9
     assert budget.steady_iteration_error(s, "iteration_error_fields") == math.inf
     assert budget.steady_iteration_error({}) == math.inf
+
+
+def test_roundoff_threshold_skips_exact_figures_and_fails_above_one_percent():
+    b = budget.Budget()
+    b.add("error", 8, 1e-3, discretization=1e-3, source="analytic", iteration=0.0, roundoff=1e-13)
+    b.add("inlet", 8, 8e-14, discretization=0.0, source="exact", iteration=0.0, roundoff=8e-14, floor=1e-14)
+    t = b.roundoff_threshold()
+    assert t["pass"] and abs(t["value"] - 1e-8) < 1e-20
+    b.add("error N=16", 16, 1e-6, discretization=1e-6, source="analytic", iteration=0.0, roundoff=1e-7)
+    assert not b.roundoff_threshold()["pass"]

@@ -34,8 +34,11 @@ Reference
       is p = log2(RMS_k / RMS_k+1).
 
 Measured
-    Steady torque (run.steady_tol) and net force from hydro_forces.csv for every run; lambda = 1
-    (diffusive scaling: the lattice surface speed halves with h).
+    Steady torque and net force from hydro_forces.csv for every run; lambda = 1 (diffusive scaling:
+    the lattice surface speed halves with h). Each run stops on its torque (run.steady_quantity =
+    torque, steady_tol = TORQUE_TOL = 1e-8: the solver's estimate of the final torque's iteration
+    error). The sequences use the moving-wall term with rho0 (coupling.wall_density = rho0); the
+    Bouzidi sequence and the first simple octave are run again with the paper's local density.
 
 Thresholds
     |F| / (|T| / R) <= FORCE_LIMIT = 1e-10 for every run (symmetry);
@@ -44,6 +47,11 @@ Thresholds
     bounce-back the order between its two finest octaves.
     Each resolution's deviation from the Bouzidi extrapolant, the octave maxima (envelope) and the
     extrapolant's ratio to 4 pi mu Omega R^2 are reported.
+    Error budget (harness/budget.py; ASME V&V 20, Roache's GCI): every torque and octave RMS error
+    with its discretization error (against the Richardson extrapolant; the finest Bouzidi torque:
+    its GCI), its estimated iteration error and (Bouzidi) its round-off floor; iteration error
+    <= 1 % of the discretization error for every figure, round-off too.
+    Closed-box mass with rho0 and simple bounce-back: |change| <= MASS_LIMIT_RHO0_SIMPLE = 1e-10.
 """
 import concurrent.futures
 import math
@@ -55,7 +63,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report, runner  # noqa: E402
+from harness import Case, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -67,6 +75,16 @@ OCTAVE_STEPS = {"gate": list(range(6, 12)), "full": list(range(12, 24))}  # R/h 
 OCTAVES = {"gate": 2, "full": 3}
 FORCE_LIMIT = 1e-10
 ORDER_MIN = 1.0
+# Steady state: each run stops on its torque (run.steady_quantity = "torque"): the estimated
+# iteration error of the final torque, relative, below TORQUE_TOL (SCENE_KEYS.md), ~1e-4 of the
+# smallest error against resolution here (1e-4 .. 4e-2).
+TORQUE_TOL = 1e-8
+# The moving-wall term's density (coupling.wall_density): the sequences use rho0, with which the
+# closed box has a steady state (simple bounce-back keeps its mass to round-off); the paper's local
+# density (the solver's default) is run beside them for comparison (item 3 of issue 30).
+WALL_DENSITY = "rho0"
+EXTRA_MAX_N = 20  # the round-off and local-density runs: Bouzidi R/h <= 20 (R/h = 40 would add ~2 x 4 min in full mode)
+MASS_LIMIT_RHO0_SIMPLE = 1e-10  # |fluid mass change| over a run, rho0 form, simple bounce-back: round-off
 LABELS = {"bouzidi": "Bouzidi interpolated bounce-back", "simple": "simple bounce-back (Ladd)"}
 
 
@@ -94,27 +112,50 @@ REFERENCE = {
 CASE = Case("disk_torque", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
-def run_one(case, scheme: str, n):
+def run_one(case, scheme: str, n, wall: str = WALL_DENSITY, roundoff_of=None):
+    """One steady run; roundoff_of (a run): that run repeated with Omega x (1 + eps) and its step count."""
     every = int(20 * n * n)  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
     nx = int(round(8 * n))
     assert nx == 8 * n and nx % 2 == 0, n  # the disk centre on a cell centre of the lattice
-    run = runner.run_scene(case.lbde, SCENE, case.work / scheme / f"N{n}",
-                           {"domain.nx": nx, "coupling.bounce_back": scheme, "run.check_every": every,
-                            "output.monitor_every": every}, threads=case.threads or 1, load_fields=False,
-                           timeout_s=None)
+    settings = {"domain.nx": nx, "coupling.bounce_back": scheme, "run.check_every": every,
+                "output.monitor_every": every, "coupling.wall_density": wall,
+                "run.steady_quantity": "torque", "run.steady_tol": TORQUE_TOL}
+    unsets, tag = (), ""
+    if roundoff_of is not None:
+        sc = runner.read_scene(SCENE)
+        settings, unsets = budget.fixed_step_settings(roundoff_of, sc, settings)
+        settings["particles.0.omega"] = sc["particles"][0]["omega"] * (1.0 + budget.ROUNDOFF_PERTURBATION)
+        tag = "_roundoff"
+    run = runner.run_scene(case.lbde, SCENE, case.work / f"{scheme}_{wall}" / f"N{n}{tag}", settings,
+                           threads=case.threads or 1, load_fields=False, timeout_s=None, unsets=unsets)
     a = runner.read_csv(run.out / "hydro_forces.csv")
     return run, abs(float(a["torque"][-1])), float(np.hypot(a["fx"][-1], a["fy"][-1]))
 
 
-def run_sequence(case, scheme: str, ns: list):
+def run_sequence(case, scheme: str, ns: list, wall: str = WALL_DENSITY, roundoff_of=None):
     """Steady torque |T| and net force |F| for each R/h; the runs. The runs are independent:
     LBDE_CASE_JOBS of them at a time (verification/run_all.py sets it for this long case), the
-    largest first."""
+    largest first. roundoff_of: the runs to repeat with a perturbed Omega (run_one)."""
     jobs = max(1, int(os.environ.get("LBDE_CASE_JOBS", "1")))
+    of = dict(zip(ns, roundoff_of)) if roundoff_of is not None else {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {n: pool.submit(run_one, case, scheme, n) for n in sorted(ns, reverse=True)}
+        futures = {n: pool.submit(run_one, case, scheme, n, wall, of.get(n)) for n in sorted(ns, reverse=True)}
         done = [futures[n].result() for n in ns]
     return [d[0] for d in done], np.asarray([d[1] for d in done]), np.asarray([d[2] for d in done])
+
+
+def iteration_error(run) -> float:
+    """Estimated iteration error of a run's final torque, relative (summary.json steady_check,
+    sim/steady_monitor.hpp): the transient left plus the period-2 mode, plus the drift per check
+    times the checks of the run (how far a torque that never settles moved over the run)."""
+    e = run.summary["steady_check"]["iteration_error"]
+    drift = (e.get("drift") or 0.0) * e["checks"]
+    return budget.steady_iteration_error(run.summary) + drift
+
+
+def mass_change(run) -> float:
+    mass = runner.read_csv(run.out / "timeseries.csv")["mass"]  # fluid mass of the periodic box
+    return float(mass[-1] / mass[0] - 1.0)
 
 
 def body(case):
@@ -129,6 +170,11 @@ def body(case):
     ns_s = [n for octave in octaves for n in octave]
     seq = {"bouzidi": (ns_b, *run_sequence(case, "bouzidi", ns_b)),
            "simple": (ns_s, *run_sequence(case, "simple", ns_s))}
+    # round-off: the Bouzidi runs again with Omega x (1 + eps), the same steps; the paper's local density
+    ns_x = [n for n in ns_b if n <= EXTRA_MAX_N]
+    _, t_ro, _ = run_sequence(case, "bouzidi", ns_x, roundoff_of=seq["bouzidi"][1][:len(ns_x)])
+    local = {"bouzidi": (ns_x, *run_sequence(case, "bouzidi", ns_x, wall="local")),
+             "simple": (octaves[0], *run_sequence(case, "simple", octaves[0], wall="local"))}
 
     # Bouzidi: pair-wise orders and the Richardson extrapolant of the three finest resolutions.
     _, runs_b, t_b, _ = seq["bouzidi"]
@@ -158,9 +204,10 @@ def body(case):
                 x["order_of_changes"] = pair_b[i]
             else:
                 x["octave"] = i // len(OCTAVE_STEPS[case.mode])
-            mass = runner.read_csv(r.out / "timeseries.csv")["mass"]  # fluid mass of the periodic box
+            e = r.summary["steady_check"]["iteration_error"]
             x.update({"|F| R / |T|": rf, "steps_to_steady": int(r.summary["steps"]),
-                      "fluid mass change over the run": float(mass[-1] / mass[0] - 1.0)})
+                      "fluid mass change over the run": mass_change(r),
+                      "iteration_error": iteration_error(r), "torque drift per check": e.get("drift")})
             extras.append(x)
         rows = report.make_rows(ns, errors, runs, extras, with_orders=False)
         variants.append({"name": f"{LABELS[scheme]} (error: against the Bouzidi extrapolant)", "rows": rows})
@@ -181,6 +228,42 @@ def body(case):
                            f"{octaves[-2][0]}..{octaves[-2][-1]} to {octaves[-1][0]}..{octaves[-1][-1]}",
                            p_s, ORDER_MIN))
     thr.append(th.at_most("max over runs of |F| / (|T| / R) (zero by symmetry)", max_force, FORCE_LIMIT))
+
+    # ---- error budget of the torques (harness/budget.py) ----
+    gci_b = budget.gci(f3[2], f3[1], 2.0, p_b)  # Roache's fine-grid GCI, three grids, Fs = 1.25
+    bud = budget.Budget()
+    for k, (n, r, tv) in enumerate(zip(ns_b, runs_b, t_b)):
+        finest = k == len(ns_b) - 1
+        bud.add(f"{LABELS['bouzidi']}: torque", n, float(tv), gci_b if finest else abs(tv / t_inf - 1.0),
+                "GCI of the three finest (Fs = 1.25)" if finest else "Richardson extrapolant",
+                iteration_error(r), abs(t_ro[k] / tv - 1.0) if k < len(t_ro) else None)
+    for n, r, tv in zip(ns_s, runs_s, t_s):
+        bud.add(f"{LABELS['simple']}: torque", n, float(tv), abs(tv / t_inf - 1.0), "Bouzidi extrapolant",
+                iteration_error(r))
+    for k in range(len(octaves)):
+        bud.add(f"{LABELS['simple']}: octave RMS error", octaves[k][0], rms[k], rms[k], "Bouzidi extrapolant",
+                max(iteration_error(r) for r in octave_runs[k]))  # an RMS moves by at most the largest change
+    thr += [bud.threshold(), bud.roundoff_threshold()]
+    variants.append(bud.variant(perturbation=f"{budget.ROUNDOFF_PERTURBATION:g} (Omega, Bouzidi runs)"))
+
+    # ---- the moving-wall term's density: rho0 (the sequences) against the paper's local density ----
+    mass_rho0_simple = max(abs(mass_change(r)) for r in runs_s)
+    thr.append(th.at_most("rho0 form, simple bounce-back: max over runs of |fluid mass change| (closed box)",
+                          mass_rho0_simple, MASS_LIMIT_RHO0_SIMPLE))
+    cmp_rows = []
+    for scheme, (ns, runs_l, t_l, _) in local.items():
+        base = dict(zip(seq[scheme][0], zip(seq[scheme][1], seq[scheme][2])))
+        for n, rl, tl in zip(ns, runs_l, t_l):
+            r0, t0 = base[n]
+            el = rl.summary["steady_check"]["iteration_error"]
+            cmp_rows.append(report.make_row(n, abs(tl / t_inf - 1.0), None, rl, **{
+                "scheme": scheme, "torque local / torque rho0 - 1": float(tl / t0 - 1.0),
+                "mass change, local": mass_change(rl), "mass change, rho0": mass_change(r0),
+                "torque drift per check, local": el.get("drift"),
+                "torque drift per check, rho0": r0.summary["steady_check"]["iteration_error"].get("drift"),
+                "iteration_error, local (drift x checks included)": iteration_error(rl)}))
+    variants.append({"name": "The paper's moving-wall term (local density, paper eq. 6) against rho0 (error: "
+                             "|T_local / T_inf - 1|, T_inf the rho0 Bouzidi extrapolant)", "rows": cmp_rows})
     fig, ax = figures._new("Torque error against resolution")
     e_b = np.abs(t_b / t_inf - 1.0)
     ax.loglog(ns_b[:-1], np.maximum(e_b[:-1], 1e-16), "o-", mfc="none", label=LABELS["bouzidi"])
@@ -222,7 +305,9 @@ def body(case):
               "4 pi mu Omega R^2": f"{t_ref:.6e} N m (per {thick:g} m depth)",
               "lambda": sc["collision"]["lambda"], "resolutions R/h, Bouzidi": str(ns_b),
               "resolutions R/h, simple (octaves)": "; ".join(str(o) for o in octaves),
-              "steady_tol": sc["run"]["steady_tol"],
+              "steady state": f"run.steady_quantity = torque, steady_tol = {TORQUE_TOL:g} (estimated iteration "
+                              "error of the final torque, relative)",
+              "coupling.wall_density (the sequences)": WALL_DENSITY,
               "Richardson extrapolant (Bouzidi)": f"{t_inf:.6e} N m",
               "T_inf / (4 pi mu Omega R^2)": t_inf / t_ref}
     notes = [
@@ -232,13 +317,25 @@ def body(case):
         "not an order of convergence (it can be negative while the error falls), hence the octaves.",
         "The force is zero to round-off: the solid map, the link set and the surface velocities are "
         "quarter-turn symmetric about the box centre; only the summation order breaks the symmetry.",
-        "The fluid mass of the closed box is not conserved exactly (column `fluid mass change over the "
-        "run`): the moving-wall term -2 alpha V_b.e_k of each link uses the density of its fluid node "
-        "(solver/coupling/README.md), and the density is not mirror-symmetric about the disk while V_b.e_k "
-        "is antisymmetric, so the terms of opposite links do not cancel. The mass changes at a steady rate, "
-        "also after the stop, and the torque (proportional to mu = rho nu) follows it in proportion: the "
-        "torque reported is the one at the stop, uncertain by the size of that column, far below the "
-        "errors against resolution.",
+        "The moving-wall term -2 alpha V_b.e_k of each link (paper eq. 6) takes alpha = 3 w_k rho with the "
+        "density of the link's fluid node in the paper and by default (coupling.wall_density = local). In "
+        "this closed box that form changes the fluid mass at a steady rate (table 'The paper's moving-wall "
+        "term'): the density is not mirror-symmetric about the rotating disk while V_b.e_k is antisymmetric, "
+        "so the terms of opposite links do not cancel, and the torque (proportional to mu = rho nu) follows "
+        "the mass: it drifts by the column 'torque drift per check, local' every check and has no steady "
+        "value (simple bounce-back R/h = 6 carried on to 2e6 steps: mass and torque both +10.8 %). With "
+        "rho0 (Ladd 1994's incompressible form) the terms of the mirror-symmetric link set cancel exactly "
+        "and simple bounce-back keeps the mass to round-off (threshold); Bouzidi's interpolation exchanges "
+        "a little mass with either form, but with rho0 the torque barely follows it (drift ~1e-8 .. 1e-10 "
+        "per check against ~1e-4 with the local density). The sequences therefore use rho0, which has a "
+        "steady torque whose iteration error can be bounded; the paper's form stays the solver's default, "
+        "since the paper fixes it (alpha with the local density, after its eq. 6) and in open flows (the "
+        "HET scenes, with Zou-He sides that hold the density) the mass it exchanges leaves the domain.",
+        "Steady state: every run stops on its torque (run.steady_quantity = torque): the solver "
+        "extrapolates the remaining change of the 1-2-1 filtered torque from the geometric rate of its "
+        "second differences, adds the period-2 amplitude and reports apart a constant drift (SCENE_KEYS.md); "
+        "the iteration error of the error budget is that estimate plus the drift times the checks of the run. "
+        "Round-off floor: the Bouzidi runs repeated with Omega x (1 + 1e-14) and the same step count.",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 

@@ -135,7 +135,7 @@ const std::vector<KeySpec>& key_registry() {
        "iteration error of the final value, remaining + period2, relative to max|torque| or to the mean flux. "
        "The changes d_k of the 1-2-1 filtered quantity between checks are taken as a geometric transient plus a "
        "constant drift; their second differences give its rate r (the larger of the last two ratios) and "
-       "remaining = |dd_k| r^2 / (1 - r)^2 (10 |dd_k| while r >= 1); period2 = max|q(t) - 2 q(t-1) + q(t-2)| / 4 "
+       "remaining = |dd_k| r^2 / (1 - r)^2 (10 |dd_k| while r >= 1, 10 |d_k| before the 4th check); period2 = max|q(t) - 2 q(t-1) + q(t-2)| / 4 "
        "is the period-2 mode the final state keeps (Ferziger & Peric 2002, sec. 5.7). Stops from the 5th check "
        "on; summary.json steady_check.iteration_error gives the figures and the drift per check (a quantity "
        "that never settles), iteration_error_fields the same for the velocity field (for \"fields\" too, "

@@ -62,7 +62,10 @@ void SteadyMonitor::History::update(SteadyEstimate& e, double now) {
   const double r = std::isfinite(second) && second > 0 && std::isfinite(dd) ? dd / second : NAN;
   e.rate = std::isfinite(ratio) && std::isfinite(r) ? std::max(r, ratio) : NAN;  // a single ratio can dip
   e.change = std::abs(now);
-  e.remaining = e.checks >= 4 ? tail(dd, e.rate) : INFINITY;
+  // before a rate exists (4th check): 10 |d_k|, the tail of a transient decaying by 10x or more per check
+  // (a run whose check interval spans > 2 of its decay times, as the scenes' check_every); a state
+  // that reproduced itself exactly (d_k = 0) is a fixed point of the iteration: nothing remains.
+  e.remaining = e.checks >= 4 ? tail(dd, e.rate) : std::isfinite(now) ? 10.0 * std::abs(now) : INFINITY;
   const double transient = std::isfinite(e.rate) && e.rate < 1.0 ? dd * e.rate / (1.0 - e.rate) : NAN;  // |G_k|
   e.drift = std::isfinite(transient) ? std::max(0.0, std::abs(now) - transient) : NAN;
   e.estimate = e.remaining + (std::isfinite(e.period2) ? e.period2 : 0.0);

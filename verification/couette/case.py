@@ -30,6 +30,13 @@ Variants and thresholds (named constants below)
         resolution N >= 8 reaches the time in an integer number of steps (5 t nu/H^2 N^2):
         no resolution-dependent rounding of the end time enters the comparison.
     N = ny = 8, 16, 32 (gate) and 64 (full).
+    Error budget (harness/budget.py): every error with its discretization error (0 for the exact
+    steady profile; the error itself against the start-up series), its estimated iteration error
+    (steady: the solver's estimate for the velocity field x max|u| / rms(u_ref); start-up: 0, a run to
+    a fixed time) and its round-off floor (the run repeated with U x (1 + 1e-14) and its step count);
+    iteration error <= max(1 % of the discretization error, ITERATION_FLOOR_EXACT = 1e-11; the
+    exact steady errors bound their own iteration error where below the estimate),
+    round-off <= 1 % of the discretization error.
 """
 import math
 import sys
@@ -39,7 +46,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, figures, report, runner  # noqa: E402
+from harness import Case, budget, analysis, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -52,10 +59,15 @@ STARTUP_TIMES = (0.025, 0.05, 0.2)  # dimensionless t nu / H^2
 
 # --- thresholds, next to the reference they check ----------------------------------------
 STEADY_LIMIT = 1e-10  # linear profile: halfway bounce-back exact, only round-off remains
+# Error budget (harness/budget.py): iteration error <= 1 % of the discretization error; the steady
+# profile is exact (discretization error 0: the figure is iteration error plus round-off): <= 10 %
+# of its round-off limit, 1e-11 (the solver's estimate for the field sits at its own round-off floor
+# there, 1e-13 .. 2.5e-11, so 1 % of the limit would judge round-off, not iteration).
+ITERATION_FLOOR_EXACT = 0.1 * STEADY_LIMIT
 ORDER_MIN = 1.9       # second order in space under diffusive scaling (dt ~ h^2)
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Streamwise velocity u_x at every node against (a) the steady linear Couette "
@@ -99,6 +111,17 @@ def body(case):
     ns = RESOLUTIONS[case.mode]
     variants, thr, conv, work = [], [], [], []
     not_converged, keep = 0, {}
+    bud, eps = budget.Budget(), budget.ROUNDOFF_PERTURBATION
+
+    def roundoff(scene, sets, run, reference):
+        """|error - error of the run with U x (1 + eps) and the same steps| (harness/budget.py)."""
+        s, unsets = budget.fixed_step_settings(run, runner.read_scene(scene), {
+            **sets, "boundary.top.velocity": [u_wall * (1.0 + eps), 0.0]})
+        r2 = runner.run_scene(case.lbde, scene, Path(str(run.out) + "_roundoff"), s, threads=case.threads,
+                              unsets=unsets)
+        e = analysis.rel_l2(run.fields.ux, reference(run.fields.y, run.summary["time"], u_wall))
+        e2 = analysis.rel_l2(r2.fields.ux, reference(r2.fields.y, r2.summary["time"], u_wall * (1.0 + eps)))
+        return abs(e2 - e)
 
     for lam in STEADY_LAMBDAS:
         label = f"steady, BGK lambda = {lam:g}"
@@ -116,6 +139,12 @@ def body(case):
         conv.append({"label": label, "N": ns, "error": errors, "order": None})
         work.append({"label": label, "error": errors, "wall": [r.summary["wall_time_s"] for r in runs]})
         keep[("steady", lam)] = runs
+        for n, r, e in zip(ns, runs, errors):
+            ref = lambda y, t, u: steady_ux(y, u, height)  # noqa: E731
+            bud.add(f"{label}: relative L2 error", n, e, 0.0, "exact: 0 (linear profile)",
+                    budget.l2_iteration_error(r, steady_ux(r.fields.y, u_wall, height)),
+                    roundoff(SCENE_STEADY, {"domain.ny": n, "collision.lambda": lam}, r, ref),
+                    floor=ITERATION_FLOOR_EXACT, exact=True)
 
     for tau in STARTUP_TIMES:
         label = f"start-up, t nu/H^2 = {tau:g}"
@@ -134,7 +163,14 @@ def body(case):
         conv.append({"label": label, "N": ns, "error": errors, "order": order})
         work.append({"label": label, "error": errors, "wall": [r.summary["wall_time_s"] for r in runs]})
         keep[("startup", tau)] = runs
+        for n, r, e in zip(ns, runs, errors):
+            ref = lambda y, t, u: startup_ux(y, t, u, height, nu)  # noqa: E731
+            bud.add(f"{label}: relative L2 error", n, e, e, "analytic (Fourier series)",
+                    0.0, roundoff(SCENE_STARTUP, {"domain.ny": n, "run.steps": startup_steps(tau, n, lam_startup)},
+                                  r, ref))  # a run to a fixed time: no iteration error
     thr.append(th.equal_to("steady runs that did not reach steady_tol", not_converged, 0))
+    thr += [bud.threshold(), bud.roundoff_threshold()]
+    variants.append(bud.variant(perturbation=f"{eps:g} (U)"))
     k = 1 if len(ns) > 1 else 0
     y_fine = np.linspace(0.0, height, 201)
     num, ana = [], [{"label": "steady U y/H", "x": y_fine * 1e3,

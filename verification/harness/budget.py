@@ -71,14 +71,21 @@ class Budget:
         self.fraction, self.rows = fraction, []
 
     def add(self, figure: str, n, value: float, discretization: float, source: str, iteration: float,
-            roundoff: float | None = None, floor: float = 0.0) -> dict:
+            roundoff: float | None = None, floor: float = 0.0, exact: bool = False) -> dict:
         """One figure: its value, its discretization error (and where it comes from), its estimated
         iteration error, its round-off floor (None: not measured) and the absolute floor of its
-        iteration allowance (for figures exact in exact arithmetic)."""
+        iteration allowance (for figures exact in exact arithmetic). exact: the figure is a deviation
+        from a value the scheme reproduces exactly (discretization error 0), so the figure itself is
+        iteration error plus round-off: its iteration error is at most |figure| + round-off floor,
+        which replaces the estimate where smaller (the estimate itself sits at round-off there)."""
+        estimate = float(iteration)
+        if exact:
+            iteration = min(estimate, abs(value) + (roundoff or 0.0))
         allowance = max(self.fraction * abs(discretization), floor)
         ratio = iteration / allowance if allowance > 0 else math.inf
         row = {"N": n, "figure": figure, "value": float(value), "discretization_error": float(discretization),
                "discretization from": source, "iteration_error": float(iteration),
+               "iteration estimate (solver)": estimate,
                "roundoff_floor": None if roundoff is None else float(roundoff),
                "iteration allowance": allowance, "iteration / allowance": ratio,
                "iteration / discretization": iteration / abs(discretization) if discretization else None,
@@ -119,3 +126,15 @@ def fixed_step_settings(run, scene: dict, settings: dict) -> tuple:
     s = {k: v for k, v in settings.items() if k not in STEADY_KEYS}
     s["run.steps"] = int(run.summary["steps"])
     return s, tuple(k for k in STEADY_KEYS if k.split(".", 1)[1] in scene.get("run", {}))
+
+
+def l2_iteration_error(run, u_ref) -> float:
+    """Estimated iteration error of a relative L2 error ||u - u_ref|| / ||u_ref|| of a steady run:
+    it moves by at most ||du||_2 / ||u_ref||_2 <= max|du| / rms(u_ref), i.e. the velocity field's
+    estimate (relative to max|u|, summary.json steady_check.iteration_error_fields) x max|u| /
+    rms(u_ref); inf without an estimate."""
+    import numpy as np
+    f = run.fields
+    u_max = float(np.max(np.hypot(f.ux, f.uy)))
+    rms = float(np.sqrt(np.mean(np.asarray(u_ref, dtype=float) ** 2)))
+    return steady_iteration_error(run.summary, "iteration_error_fields") * u_max / rms

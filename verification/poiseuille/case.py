@@ -25,6 +25,12 @@ Variants and thresholds (named constants below)
     (b) TRT, Lambda = 3/16, lambda=1.1: error <= EXACT_LIMIT = 1e-10 at every N
     (c) BGK, lambda = 1/2 + sqrt(3/16): error <= EXACT_LIMIT = 1e-10 at every N
     every steady run converged (steady_tol reached before max_steps).
+    Error budget (harness/budget.py): every run's error with its discretization error (analytic;
+    0 for the exact variants), its estimated iteration error (the solver's estimate for the velocity
+    field x max|u| / rms(u_ref)) and its round-off floor (the run repeated with g x (1 + 1e-14) and
+    its step count); iteration error <= max(1 % of the discretization error, ITERATION_FLOOR_EXACT
+    = 1e-11) for every run (exact variants: the error itself, plus its round-off, bounds the iteration
+    error where it is below the estimate), round-off <= 1 % of the discretization error.
 """
 import math
 import sys
@@ -34,7 +40,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -45,6 +51,12 @@ RESOLUTIONS = {"gate": [8, 16, 32], "full": [8, 16, 32, 64]}
 # --- thresholds, next to the reference they check ----------------------------------------
 ORDER_RANGE = (1.9, 2.1)   # second-order bounce-back: u_num - u_exact = const * h^2
 EXACT_LIMIT = 1e-10        # Lambda = 3/16: exact parabola, only round-off and steady_tol remain
+# Error budget (harness/budget.py): iteration error <= 1 % of the discretization error; for the
+# exact variants (discretization error 0: the figure is iteration error plus round-off) <= 10 % of
+# their round-off limit, 1e-11: the solver's estimate for the field sits at its own round-off floor
+# there (residual ~1e-13 x 10, period-2 amplitude up to 5e-12 of max|u|), so 1 % of the limit would
+# judge round-off, not iteration.
+ITERATION_FLOOR_EXACT = 0.1 * EXACT_LIMIT
 
 LAMBDA_MAGIC_BGK = 0.5 + math.sqrt(3.0 / 16.0)  # BGK Lambda = (lambda - 1/2)^2 = 3/16
 VARIANTS = [  # (key, label, --set overrides, threshold kind)
@@ -56,7 +68,7 @@ VARIANTS = [  # (key, label, --set overrides, threshold kind)
 ]
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Steady streamwise velocity u_x at every lattice node against the analytic "
@@ -80,7 +92,8 @@ def measure(run, g, nu, height) -> dict:
     lo, hi = analysis.parabola_roots(f.y[:, 0], f.ux.mean(axis=1))  # apparent wall positions
     return {"error": analysis.rel_l2(f.ux, u_ref),
             "wall_offset_h": max(-lo, hi - height) / h,  # > 0: apparent wall outside the channel
-            "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged"))}
+            "mach": run.lattice.get("mach"), "converged": bool(run.summary.get("converged")),
+            "iteration_error": budget.l2_iteration_error(run, u_ref) if run.summary.get("steady_check") else None}
 
 
 def body(case):
@@ -89,7 +102,8 @@ def body(case):
     g = scene["force"]["acceleration"][0]
     u_max = g * height**2 / (8.0 * nu)  # centre-line velocity of the parabola
     ns = RESOLUTIONS[case.mode]
-    results, fields_at = {}, {}
+    results, fields_at, bud = {}, {}, budget.Budget()
+    eps = budget.ROUNDOFF_PERTURBATION
     for key, label, sets, kind in VARIANTS:
         runs, meas = [], []
         for n in ns:
@@ -98,6 +112,18 @@ def body(case):
             runs.append(run)
             meas.append(measure(run, g, nu, height))
             fields_at[(key, n)] = run.fields
+            # round-off: the same run with g x (1 + eps) and its step count (harness/budget.py)
+            s, unsets = budget.fixed_step_settings(run, scene, {**sets, "domain.ny": n,
+                                                               "force.acceleration": [g * (1.0 + eps), 0.0]})
+            ro = runner.run_scene(case.lbde, SCENE, case.work / key / f"N{n}_roundoff", s,
+                                  threads=case.threads, unsets=unsets)
+            m2 = measure(ro, g * (1.0 + eps), nu, height)
+            e = meas[-1]["error"]
+            exact = kind == "exact"
+            bud.add(f"{label}: relative L2 error", n, e, 0.0 if exact else e,
+                    "exact: 0 (Lambda = 3/16)" if exact else "analytic (plane Poiseuille)",
+                    meas[-1]["iteration_error"], abs(m2["error"] - e),
+                    floor=ITERATION_FLOOR_EXACT if exact else 0.0, exact=exact)
         results[key] = (label, kind, runs, meas)
 
     variants, thr, conv_series, work_series = [], [], [], []
@@ -120,6 +146,8 @@ def body(case):
         work_series.append({"label": label, "error": errors,
                             "wall": [r.summary["wall_time_s"] for r in runs]})
     thr.append(th.equal_to("steady runs that did not reach steady_tol", not_converged, 0))
+    thr += [bud.threshold(), bud.roundoff_threshold()]
+    variants.append(bud.variant(perturbation=f"{eps:g} (g)"))
     n0 = ns[0]
     y_fine = np.linspace(0.0, height, 201)
     num = [{"label": f"{label}, N = {n0}", "x": fields_at[(key, n0)].y[:, 0] * 1e3,

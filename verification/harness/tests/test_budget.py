@@ -50,3 +50,13 @@ def test_roundoff_threshold_skips_exact_figures_and_fails_above_one_percent():
     assert t["pass"] and abs(t["value"] - 1e-8) < 1e-20
     b.add("error N=16", 16, 1e-6, discretization=1e-6, source="analytic", iteration=0.0, roundoff=1e-7)
     assert not b.roundoff_threshold()["pass"]
+
+
+def test_exact_figure_bounds_its_iteration_error_by_itself():
+    b = budget.Budget()
+    row = b.add("exact profile error", 32, 1e-12, discretization=0.0, source="exact", iteration=2.5e-11,
+                roundoff=2e-13, floor=1e-11, exact=True)
+    assert abs(row["iteration_error"] - 1.2e-12) < 1e-25 and row["iteration estimate (solver)"] == 2.5e-11
+    assert b.threshold()["pass"]
+    row = b.add("not exact", 32, 1e-12, discretization=0.0, source="exact", iteration=2.5e-11, floor=1e-11)
+    assert row["iteration_error"] == 2.5e-11 and not b.threshold()["pass"]

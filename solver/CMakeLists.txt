@@ -28,7 +28,7 @@ add_library(lbde_coupling STATIC coupling/solid_map.cpp coupling/particle_bounda
   coupling/coupler_state_io.cpp)
 target_link_libraries(lbde_coupling PUBLIC lbde_lb lbde_dem)
 
-add_library(lbde_sim STATIC sim/fluid_setup.cpp sim/model.cpp sim/snapshot.cpp sim/reporters.cpp sim/run_loop.cpp
+add_library(lbde_sim STATIC sim/fluid_setup.cpp sim/model.cpp sim/snapshot.cpp sim/reporters.cpp sim/pressure_columns.cpp sim/run_loop.cpp
   sim/reporter_state.cpp sim/model_state_io.cpp sim/checkpoint.cpp sim/memory_estimate.cpp sim/threads.cpp)
 target_link_libraries(lbde_sim PUBLIC lbde_lb lbde_scene lbde_io lbde_dem lbde_coupling)
 

@@ -14,6 +14,7 @@
 #include "scene/scene_error.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/memory_estimate.hpp"
+#include "sim/pressure_columns.hpp"
 #include "sim/snapshot.hpp"
 #include "sim/threads.hpp"
 
@@ -48,6 +49,10 @@ std::vector<std::unique_ptr<sim::Reporter>> make_reporters(const scene::Scene& s
     r.push_back(std::make_unique<sim::BondBreakReporter>(out + "/bond_breaks.csv", mode));
   if (model.engine() && !sc.dem.sinks.empty())
     r.push_back(std::make_unique<sim::RemovalReporter>(out + "/removed.csv", mode));
+  if (model.fluid() && !sc.output.pressure_columns.empty())
+    r.push_back(std::make_unique<sim::PressureColumnReporter>(
+        out + "/pressure_columns.csv", sc.output.pressure_columns,
+        sc.output.pressure_columns_every ? sc.output.pressure_columns_every : sc.output.monitor_every, model, mode));
   if (model.coupler())
     r.push_back(std::make_unique<sim::HydroForceReporter>(
         out + "/hydro_forces.csv", sc.output.forces_every ? sc.output.forces_every : sc.output.monitor_every, mode));

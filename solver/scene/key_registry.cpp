@@ -166,6 +166,13 @@ const std::vector<KeySpec>& key_registry() {
        "write one. A resume may change this key, checkpoint_minutes and run.threads, no other."},
       {"output.checkpoint_minutes", "float", "min", "0",
        "Wall-clock minutes between checkpoints (0: off); may be combined with checkpoint_every."},
+      {"output.pressure_columns", "float[]", "m", "[] (off)",
+       "Stations x (each in [0, lx]) whose lattice column (the nodes of the cell holding x) is written to "
+       "pressure_columns.csv: step, time, station (index in this list), x, y, p (gauge pressure, Pa), fluid "
+       "(1: fluid node, 0: covered by a disk, p then 0), one row per node of each column; for measured "
+       "pressure drops between cross-sections (scenes with a fluid)."},
+      {"output.pressure_columns_every", "integer", "-", "0",
+       "Steps between the rows of pressure_columns.csv (0: output.monitor_every); also the first and last state."},
   };
   return keys;
 }

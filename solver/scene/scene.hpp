@@ -64,6 +64,8 @@ struct OutputSpec {
   long long contacts_every = 0;         // steps between dumps to contacts.csv (0: off)
   long long checkpoint_every = 0;       // steps between checkpoints (0: off)
   double checkpoint_minutes = 0;        // wall-clock minutes between checkpoints (0: off)
+  std::vector<double> pressure_columns;  // m: stations x of pressure_columns.csv (empty: off)
+  long long pressure_columns_every = 0;  // steps between its rows (0: monitor_every)
 };
 
 struct ParticleSpec {

@@ -220,6 +220,17 @@ void read_output(TomlReader& r, OutputSpec& o) {
   r.require(o.checkpoint_minutes >= 0, "output.checkpoint_minutes", "must be >= 0");
 }
 
+void read_pressure_columns(TomlReader& r, const Scene& sc, OutputSpec& o) {
+  o.pressure_columns = r.numbers("output.pressure_columns");
+  o.pressure_columns_every = r.integer("output.pressure_columns_every", 0);
+  r.require(o.pressure_columns_every >= 0, "output.pressure_columns_every", "must be >= 0");
+  if (o.pressure_columns.empty()) return;
+  r.require(sc.has_fluid, "output.pressure_columns", "the scene has no [fluid] table: no pressure to write");
+  for (double x : o.pressure_columns)
+    r.require(x >= 0 && x <= sc.domain.lx, "output.pressure_columns",
+              "station x = " + fmt(x) + " m lies outside the domain [0, " + fmt(sc.domain.lx) + "] m");
+}
+
 }  // namespace
 
 namespace {
@@ -267,6 +278,7 @@ Scene load_scene_table(toml::table root, const std::string& file, const std::vec
   if (!sc.dem.present)
     r.require(!sc.run.stop_when_empty, "run.stop_when_empty", "the scene has no [dem] table: no disk can leave it");
   read_output(r, sc.output);
+  read_pressure_columns(r, sc, sc.output);
   r.finish();
   sc.resolved = r.resolved();
   return sc;

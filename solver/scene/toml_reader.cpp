@@ -187,6 +187,25 @@ std::optional<std::array<double, 2>> TomlReader::vec2(const std::string& path) {
   return v;
 }
 
+std::vector<double> TomlReader::numbers(const std::string& path) {
+  check_registered(path);
+  const toml::node* n = lookup(path);
+  std::vector<double> v;
+  if (n) {
+    used_.insert(path);
+    const toml::array* a = n->as_array();
+    if (!a) fail(path, "expected an array of numbers");
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      auto d = as_double(*a->get(k));
+      if (!d) fail(path, "expected an array of numbers (element " + std::to_string(k) + " is not a number)");
+      if (!std::isfinite(*d)) fail(path, "must be finite (element " + std::to_string(k) + ")");
+      v.push_back(*d);
+    }
+  }
+  record(path, v);
+  return v;
+}
+
 std::array<double, 2> TomlReader::vec2(const std::string& path, std::array<double, 2> fallback) {
   auto v = vec2(path);
   if (!v) record(path, {fallback[0], fallback[1]});

@@ -47,6 +47,8 @@ class TomlReader {
   bool boolean(const std::string& path, bool fallback);
   std::optional<std::array<double, 2>> vec2(const std::string& path);
   std::array<double, 2> vec2(const std::string& path, std::array<double, 2> fallback);
+  // An array of finite numbers (empty if absent).
+  std::vector<double> numbers(const std::string& path);
 
   // Range checks on values already read, with the key named in the error.
   void require(bool ok, const std::string& path, const std::string& reason) const;

@@ -33,7 +33,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
-from analysis import erosion, rundata  # noqa: E402
+from analysis import erosion, measure, rundata  # noqa: E402
 from analysis.pipeline import analyse_run  # noqa: E402
 
 GRID_POINTS = 201  # points of the uniform time grid of the series
@@ -141,11 +141,44 @@ def analyse(run_dir: Path) -> dict:
             bm = None
         out["near_hole_share"] = _num(bm["near_hole_share"]) if bm else None
         out["near_hole_band_share"] = _num(bm["near_hole_band_share"]) if bm else None
-    else:
+    out["judge"] = judge_block(run, a, out, mach / SQRT3)
+    if a is None:
         out.update({"peak_rate": None, "fit_ok": False, "fit_reason": "no particle snapshots (diverged run)",
                     "k_d": None, "tau_c": None, "r2": None, "se_k_d": None, "rho_rate_t": None, "rho_D_t": None,
                     "end_rate_ratio": None, "near_hole_share": None, "max_reynolds": None})
     return out
+
+
+def judge_block(run, a, out: dict, u_over_c) -> dict:
+    """The measurements the verdicts judge (analysis/measure.py, analysis/verdicts.py)."""
+    j = {"fraction_T": out.get("final_fraction"), "left_last_quarter": None, "residue_on_walls": None,
+         "line": {"ok": False, "reason": "no particle snapshots"}, "power": {"ok": False}, "bonelli": {"ok": False}}
+    ok = np.isfinite(u_over_c)
+    j["max_u_over_c"] = float(np.max(u_over_c[ok])) if ok.any() else None
+    if a is None:
+        return j
+    m = measure.measure(run, a.D, seed=int(out.get("seed") or 0))
+    sel = m.fit_mask
+    j.update({
+        "left_last_quarter": m.left_last_quarter, "residue_on_walls": m.residue_on_walls,
+        "dps_source": m.dps_source, "lag": _num(m.lag), "onset": _num(m.t_snap[m.onset_index])
+        if m.onset_index is not None else None,
+        "line": {k: (_num(v) if isinstance(v, float) else v) for k, v in vars(m.line).items()},
+        "power": {k: (_num(v) if isinstance(v, float) else v) for k, v in vars(m.power).items()},
+        "bonelli": {k: (_num(v) if isinstance(v, float) else v) for k, v in m.bonelli.items()},
+        "spearman_rate_D": _num(m.spearman_rate_D), "peak_rate": _num(m.peak_rate), "end_rate": _num(m.end_rate),
+        "fit_windows": int(sel.sum()), "fit_end_reason": m.fit_end_reason,
+        "fit_t": [_num(m.win_t0[0]) if sel.any() else None, _num(m.win_t1[m.fit_end]) if sel.any() else None],
+        "fit_max_u_over_c": _num(np.nanmax(m.win_mach[sel])) if sel.any() and np.isfinite(m.win_mach[sel]).any() else None,
+        "tau_mean_fit": _num(np.mean(m.win_tau[sel])) if sel.any() else None,
+        "points": {"rate": _series(m.win_rate[sel]), **{k: _series(v[sel]) for k, v in m.win_load.items()}},
+        "windows": {"t0": _series(m.win_t0), "t1": _series(m.win_t1), "rate": _series(m.win_rate),
+                    "D_over_H": _series(m.win_D / a.H), "tau": _series(m.win_tau), "u_over_c": _series(m.win_mach)},
+        "snap": {"t": _series(m.t_snap), "loss_fraction": _series(m.loss / m.ms[0] if m.ms.size and m.ms[0] > 0
+                                                                 else m.loss),
+                 "dps_over_dP": _series(m.dps / out["dP"]), "D_over_H": _series(m.D / a.H)},
+    })
+    return j
 
 
 def main(argv=None) -> int:

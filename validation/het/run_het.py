@@ -150,7 +150,9 @@ def geometry_sets(sample: dict) -> list:
     l, H, rm = sample["l"], sample["H"], sample["r_max"]
     return [f"domain.lx={l!r}", f"domain.ly={H!r}", f"walls.1.point=[0.0, {H!r}]",
             f"sinks.0.min=[{l - 1.05 * rm!r}, 0.0]", f"sinks.0.max=[{l!r}, {H!r}]",  # outlet, as the original
-            "sinks.1.min=[0.0, 0.0]", f"sinks.1.max=[{1.05 * rm!r}, {H!r}]"]
+            "sinks.1.min=[0.0, 0.0]", f"sinks.1.max=[{1.05 * rm!r}, {H!r}]",
+            # the pressure across the sample's two faces, for the measured dP_s of tau = R dP_s / L (eq. 10)
+            f"output.pressure_columns=[{sample['x_in']!r}, {sample['x_out']!r}]"]
 
 
 def run_het(lbde, work: Path, sample: dict, C: float, dP: float, T: float, tag: str, extra_sets=(), threads=None,

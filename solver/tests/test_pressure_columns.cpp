@@ -116,10 +116,12 @@ TEST(PressureColumns, ProfileOfTheInitialDropAndTheDiskCovered) {
     EXPECT_EQ(r[2], double(station));
     EXPECT_NEAR(r[3], station == 0 ? 1.05e-3 : 2.05e-3, 1e-12);
     EXPECT_NEAR(r[4], (k % 20 + 0.5) * 1e-4, 1e-12);
-    if (r[6] == 1.0)
+    if (r[6] == 1.0) {
       EXPECT_NEAR(r[5], 0.5 - 125.0 * r[3], 1e-9) << "row " << k;
-    else
-      ++covered, EXPECT_EQ(r[5], 0.0);
+    } else {
+      ++covered;
+      EXPECT_EQ(r[5], 0.0);
+    }
     if (station == 0) EXPECT_EQ(r[6], 1.0) << "no disk at x = 1.05 mm";
   }
   // the disk (r = 3e-4 m) covers the nodes of column 20 (x = 2.05 mm) with |y - 1 mm| < sqrt(r^2 - 0.05^2 mm^2)

@@ -115,8 +115,8 @@ def smoke(lbde: str, work: Path, reports: Path, cores: int, profile=None) -> int
             continue
         fails += check_smoke(out, json.loads(sample_file.read_text()), tag)
     res = reports / "validation" / "het" / "result.json"
-    ok = res.is_file() and len(json.loads(res.read_text()).get("findings", [])) == 6
-    print(f"[het smoke] {'PASS' if ok else 'FAIL'}  ensemble report written with six findings ({res})")
+    ok = res.is_file() and len(json.loads(res.read_text()).get("findings", [])) == 8
+    print(f"[het smoke] {'PASS' if ok else 'FAIL'}  ensemble report written with eight findings ({res})")
     return fails + (not ok)
 
 

@@ -29,13 +29,14 @@ sys.path.insert(0, str(HERE / "workflow"))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
 import campaign as campaign_mod  # noqa: E402
 import het_baseline  # noqa: E402
-from analysis import ensemble, findings, rundata, stats  # noqa: E402
+from analysis import ensemble, findings, rundata, stats, verdicts  # noqa: E402
 from analysis.pipeline import analyse_run  # noqa: E402
 from harness import figures as hfig  # noqa: E402
 from harness import report as hreport  # noqa: E402
 from het_report import figures as single_fig  # noqa: E402  (the single-run report's figures)
 from het_report.common import COLOURS, ONSET_FRACTION  # noqa: E402
 from het_report.prose import REFERENCE  # noqa: E402
+from het_report import verdict_report as vrep  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -248,23 +249,13 @@ def resolution_rows(e: ensemble.Ensemble) -> list:
 
 
 def study_section(name, st, runs, boot) -> tuple[list, list]:
-    """One row per level: each finding's verdict and statistic [95 % CI] on that level's ensemble and,
-    for the levels other than the default, the change of the statistic from the default level,
-    paired over the seeds, with its interval."""
-    keys = ("a", "a'", "b", "c", "d", "e")
-    head = ["level", "runs"] + [f"({k})" for k in keys]
-    ensembles = [(lv, ens([runs[t] for t in lv["tags"]], boot)) for lv in st["levels"]]
-    default = next((e for lv, e in ensembles if lv["default"]), ensembles[0][1])
+    """One row per level: each finding's verdict (analysis/verdicts.py) on that level's ensemble and
+    its tally."""
+    head = ["level", "runs", "tally"] + [f"({k})" for k in verdicts.KEYS]
     rows = []
-    for lv, e in ensembles:
-        found = e.findings()
-        cells = []
-        for fd in found:
-            c = f"{fd.verdict}: {fd.ci.text()}"
-            if e is not default:
-                c += f"; change {default.effect(e, fd.key).text()}"
-            cells.append(c)
-        rows.append([lv["label"], len(e.records)] + cells)
+    for lv in st["levels"]:
+        vs = verdicts.judge([runs[t] for t in lv["tags"]], boot)
+        rows.append([lv["label"], len(lv["tags"]), vrep.tally_line(vs)] + [v.verdict for v in vs])
     return head, rows
 
 
@@ -389,7 +380,8 @@ def build(work: Path, cfg: dict):
     boot = cfg.get("bootstrap") or {}
     main_recs = [runs[t] for t in camp.groups["main"]]
     e = ens(main_recs, boot)
-    found = e.findings()
+    found = e.findings()  # the earlier bootstrap statistics, kept as quantities below the verdicts
+    vs = verdicts.judge(main_recs, boot)
     pngs, figs = {}, []
 
     def add(name, fig, caption):
@@ -443,16 +435,17 @@ def build(work: Path, cfg: dict):
         except (ValueError, KeyError):
             elapsed = None
     cores = cfg.get("cores")
-    verdicts = ", ".join(f"({fd.key}) {fd.verdict}" for fd in found)
-    top = [("h2", "Verdict on the ensemble"),
-           ("p", f"Mode `{cfg.get('mode')}`: {n_seeds} samples (seeds {', '.join(map(str, e.seeds))}) x "
+    tally = vrep.tally_line(vs)
+    fh, frows = vrep.findings_table(vs)
+    top = [("h2", f"Findings: {tally}"),
+           ("p", f"Mode `{cfg.get('mode')}`: a fixed design of {n_seeds} samples (seeds {', '.join(map(str, e.seeds))}) x "
                  f"{len(e.cohesions)} cohesions C/d = {', '.join(f'{c:g}' for c in e.cohesions)} N/m at dP = "
-                 f"{_f(cfg['dP'])} Pa, T = {_f(cfg['T'])} s per run; statistic [95 % bootstrap interval over the "
-                 f"samples, {boot.get('resamples', 4000)} resamples, seed {boot.get('seed', 0)}]. "
-                 "Reproduced: the whole interval meets the criterion; not reproduced: none of it; undecided: "
-                 "the interval straddles the criterion's limit. " + verdicts + "."),
-           ("table", ["finding (paper section 3)", "statistic [95 % CI]", "criterion", "verdict", "numbers"],
-            findings_rows(found))]
+                 f"{_f(cfg['dP'])} Pa, T = {_f(cfg['T'])} s per run (no looking and adding). Each finding: one verdict "
+                 "(reproduced / not reproduced / undecided) from an exact or equivalence test at alpha = 0.05 with "
+                 "its n (distinct seeds) and the smallest effect that n can decide. The case fails only when the "
+                 "pipeline or a baseline fails, never on an undecided or unreproduced finding. "
+                 + ", ".join(f"({v.key}) {v.verdict}" for v in vs) + "."),
+           ("table", fh, frows)]
     if camp.grid:
         gh, grow, gout = grid_section(camp.grid, runs, boot)
         num = (f"Numerical uncertainty (grid convergence, {camp.grid['levels'][0]['label']} -> "
@@ -483,6 +476,21 @@ def build(work: Path, cfg: dict):
         top.append(("p", "Default configuration of every main run (scene.toml; the choices the paper leaves open "
                          "follow the authors' practice, reasons in validation/het/README.md): "
                          + ", ".join(f"{k} = {' / '.join(sorted(v))}" for k, v in ch.items()) + "."))
+    rh, rrows = vrep.run_rows(main_recs)
+    top += [("p", vrep.mach_text(main_recs) + " " + vrep.lag_text(main_recs)),
+            ("h2", "The criteria, fixed before the runs (analysis/verdicts.py)"), ("p", vrep.criteria_text()),
+            ("h2", "The measurements they judge (analysis/measure.py)"), ("p", vrep.measurement_text()),
+            ("h2", "Per run"), ("table", rh, rrows)]
+    Hbox = float((cfg.get("geometry") or {}).get("H", 0.01))
+    add("pressure_share.png", vrep.fig_pressure_share(main_recs, e.cohesions),
+        "dP_s / dP against time: the share of the imposed drop that the sample carries (measured at x_in and "
+        "x_out over the hole's cross-section); tau = R dP_s / L uses it.")
+    add("rate_tau_windows.png", vrep.fig_rate_tau_windows(main_recs, e.cohesions),
+        "Rate (from the sample's own loss M_s, non-overlapping windows) against tau with the measured drop; "
+        "filled: the fit window of each run; lines: the linear fits of eq. 9, untrimmed.")
+    add("bonelli_D.png", vrep.fig_bonelli(main_recs, Hbox, e.cohesions),
+        "The HET interpretation model (Bonelli & Brivois 2008, 2D slot) fitted to D(t) on each run's fit window "
+        "(dashed) over the measured D(t)/H (solid); its k_d and tau_c are in the per-run table.")
     blocks = top + [("h2", "Quantities per cohesion (main ensemble)"),
                     ("p", "n samples, mean, standard deviation and the 95 % bootstrap interval of the mean. A "
                           "time to a level that a run does not reach within its T is censored (t > T): it "
@@ -570,7 +578,12 @@ def build(work: Path, cfg: dict):
                ("h2", "Figures")]
     blocks += [("fig", f["file"], f["caption"]) for f in figs]
 
-    thresholds = [fd.threshold() for fd in found]
+    analysed = [t for t in camp.runs if "judge" in runs[t]]
+    bad = [t for t in camp.runs if runs[t].get("status") not in ("ok", "diverged")]
+    thresholds = [{"name": "pipeline: every run of the campaign analysed with the issue-26 measurements",
+                   "value": float(len(analysed)), "limit": f"== {len(camp.runs)}", "pass": len(analysed) == len(camp.runs)},
+                  {"name": "pipeline: every run ended ok or diverged (a diverged run is a result, kept)",
+                   "value": float(len(bad)), "limit": "== 0", "pass": not bad}]
     params = {"mode": cfg.get("mode"), "seeds": e.seeds, "cohesions_over_d": e.cohesions, "dP": cfg["dP"],
               "T": cfg["T"], "bootstrap": boot, "runs": len(runs),
               "findings_limits": {"FINAL_MIN": findings.FINAL_MIN, "LEVEL_OFF_MAX": findings.LEVEL_OFF_MAX,
@@ -584,9 +597,11 @@ def build(work: Path, cfg: dict):
                           for r in main_recs]}]
     result = hreport.make_result(CASE, TITLE, REFERENCE, params, variants, thresholds, figs,
                                  str(cfg.get("mode")), kind="validation")
-    result["findings"] = [{"key": fd.key, "verdict": fd.verdict, "value": fd.ci.value, "lo": fd.ci.lo,
-                           "hi": fd.ci.hi, "criterion": fd.criterion.text()} for fd in found]
-    return result, pngs, blocks, found
+    result["findings"] = [v.as_dict() for v in vs]
+    result["tally"] = verdicts.tally(vs)
+    result["legacy_findings"] = [{"key": fd.key, "verdict": fd.verdict, "value": fd.ci.value, "lo": fd.ci.lo,
+                                  "hi": fd.ci.hi, "criterion": fd.criterion.text()} for fd in found]
+    return result, pngs, blocks, vs
 
 
 def main(argv=None) -> int:
@@ -602,8 +617,9 @@ def main(argv=None) -> int:
         result["baseline"] = het_baseline.compare(a.work, campaign_mod.Campaign(cfg), section)
         blocks = blocks + het_baseline.report_blocks(result["baseline"])
     folder = hreport.write_report(result, pngs, a.reports, blocks=blocks, prune=True)
-    for fd in found:
-        print(f"[het] ({fd.key}) {fd.verdict.upper():15s} {fd.ci.text()} (criterion {fd.criterion.text()})")
+    for v in found:
+        print(f"[het] ({v.key}) {v.verdict.upper():15s} n = {v.n}: {v.statistic[:200]}")
+    print(f"[het] findings: {vrep.tally_line(found)}")
     print(f"[het] verdict {result['verdict'].upper()} -> {folder / 'report.html'}")
     return 0
 

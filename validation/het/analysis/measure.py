@@ -310,7 +310,7 @@ def measure(run: Run, D: np.ndarray, seed: int = 0) -> Measurement:
     out.win_rate = (loss[e1] - loss[e0]) / (area * (out.win_t1 - out.win_t0))  # rate per unit pipe area
     out.win_D = np.array([np.mean(D[a:b + 1]) for a, b in zip(e0, e1)])
     out.win_tau = np.array([np.mean(tau[a:b + 1]) for a, b in zip(e0, e1)])
-    out.win_mach = np.array([np.max(mach_ts[(t_ts >= a) & (t_ts <= b)], initial=np.nan)
+    out.win_mach = np.array([np.max(mach_ts[(t_ts >= a) & (t_ts <= b)])
                              if np.any((t_ts >= a) & (t_ts <= b)) else np.nan
                              for a, b in zip(out.win_t0, out.win_t1)])
     C = float(m["cohesion_over_d"])

@@ -62,8 +62,12 @@ def make_fake_run(out, cohesion: float = 0.25, k_d: float = 200.0, tau_c: float 
                   dP: float = 0.2, t_end: float = 3.0, monitor_dt: float = 0.005,
                   series_dt: float = 0.05, fields_dt: float = 0.75, seed: int = 7,
                   thickness: float = 1.0, meta_drop=(), fields=True,
-                  d_mean: float | None = None) -> Path:
-    """Write one synthetic run directory; returns its path. tau_c >= d_h dP / (2 L) erodes nothing."""
+                  d_mean: float | None = None, pressure_share: float | None = None) -> Path:
+    """Write one synthetic run directory; returns its path. tau_c >= d_h dP / (2 L) erodes nothing.
+    pressure_share f: also pressure_columns.csv at the particle series' times, stations x_in and
+    x_out, with p = dP (1 +- f) / 2 on the fluid nodes of the hole (|y - H/2| <= R(t) + 2 d_mean), so that the
+    measured drop across the sample is f dP; elsewhere p is 1 Pa off, and every fifth node is covered
+    (fluid 0, p 0): a drop taken outside the hole or over covered nodes is wrong."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     g = GEOMETRY
@@ -110,6 +114,18 @@ def make_fake_run(out, cohesion: float = 0.25, k_d: float = 200.0, tau_c: float 
                            3 if rm_step[i] <= s else 0])
     _csv(out / "particles_series.csv", ["step", "time", "id", "x", "y", "vx", "vy", "omega", "motion"],
          series)
+    if pressure_share is not None:
+        hp = 2.5e-4
+        yn = (np.arange(int(round(H / hp))) + 0.5) * hp
+        prow = []
+        for s in np.arange(0, steps_end + 1, max(1, step_of(series_dt))):
+            R = max(min(bonelli.radius(s * DT_LB, r0, k_d, tau_c, dP, L, rho_d), 0.5 * H), r0)
+            for st, (xs_, sign) in enumerate(((g["x_in"], 1.0), (g["x_out"], -1.0))):
+                for jj, yy in enumerate(yn):
+                    fluid = jj % 5 != 2
+                    p = 0.5 * dP * (1.0 + sign * pressure_share) + (0.0 if abs(yy - 0.5 * H) <= R + 2.0 * d_mean else 1.0)
+                    prow.append([int(s), s * DT_LB, st, xs_, float(yy), p if fluid else 0.0, 1 if fluid else 0])
+        _csv(out / "pressure_columns.csv", ["step", "time", "station", "x", "y", "p", "fluid"], prow)
     final = [[i, float(x[i]), float(y[i]), float(r[i])] + [0.0] * 10
              + [0 if rm_step[i] <= steps_end else 3, 3 if rm_step[i] <= steps_end else 0] for i in range(n)]
     _csv(out / "particles_final.csv", ["id", "x", "y", "radius", "vx", "vy", "omega", "theta", "fx", "fy",

@@ -454,6 +454,10 @@ def build(work: Path, cfg: dict):
     else:
         num = ("Numerical uncertainty: the grid convergence study (h = d/10 against d/14) runs in the full mode "
                "only (ci/report --full); not measured in this mode.")
+    mach_studies = [n for n in camp.studies if "mach" in n.lower()]
+    num += (f" Mach study: {', '.join(mach_studies)} (Studies below)." if mach_studies else
+            " Mach study (issue 'Mach-bounded runs': the runs at another bound run.max_mach): not in this "
+            "mode's configuration.")
     sd_t25 = [e.quantity("t25", C) for C in e.cohesions]
     spread = "; ".join(f"C/d = {C:g}: sd/mean of t(0.25) = {_f(d['sd'] / d['mean'] if d['mean'] else float('nan'), '.2f')}"
                        for C, d in zip(e.cohesions, sd_t25) if d["censored"] == 0)

@@ -250,14 +250,21 @@ def fit_bonelli(t, D, dps_mean, L, rho_d) -> dict:
 
 
 def window_edges(t_snap, loss, ms0, onset: int) -> list:
-    """Snapshot indices bounding the non-overlapping rate windows, from the onset."""
+    """Snapshot indices bounding the non-overlapping rate windows, from the onset: each edge the first
+    snapshot at or after the previous edge + W, W = WINDOW_FRACTION x the active period (at least one
+    snapshot interval), so that the windows span equal times however the snapshots are spaced."""
     final = float(loss[-1])
     k95 = np.flatnonzero(loss >= ACTIVE_END * final)
     t_act = float(t_snap[k95[0]] - t_snap[onset]) if k95.size and final > 0 else 0.0
-    dts = np.diff(t_snap)
-    dt = float(np.median(dts)) if dts.size else 0.0
-    per = max(1, int(round(WINDOW_FRACTION * t_act / dt))) if dt > 0 else 1
-    return list(range(onset, t_snap.size, per))
+    w = WINDOW_FRACTION * t_act
+    edges = [onset]
+    while True:
+        nxt = int(np.searchsorted(t_snap, t_snap[edges[-1]] + w - 1e-12 * max(1.0, abs(w)), side="left"))
+        nxt = max(nxt, edges[-1] + 1)
+        if nxt >= t_snap.size:
+            break
+        edges.append(nxt)
+    return edges
 
 
 def measure(run: Run, D: np.ndarray, seed: int = 0) -> Measurement:

@@ -83,3 +83,15 @@ def test_results_do_not_depend_on_the_step_column(tmp_path):
     run = rundata.load_run(d)
     m2 = measure.measure(run, analyse_run(run).D)
     assert m1.line.k_d == m2.line.k_d and m1.fit_end == m2.fit_end and math.isclose(m1.lag, m2.lag)
+
+
+def test_windows_span_equal_times_when_the_snapshots_crowd():
+    """A Mach-bounded run takes shorter LB steps late: its snapshots (every N steps) crowd in time; the
+    windows still span equal times."""
+    t = np.r_[np.arange(0.0, 10.0, 0.1), np.arange(10.0, 12.0 + 1e-9, 0.01)]
+    loss = t / t[-1]
+    e = measure.window_edges(t, loss, 1.0, 0)
+    spans = np.diff(t[e])
+    w = measure.WINDOW_FRACTION * t[np.flatnonzero(loss >= measure.ACTIVE_END)[0]]
+    assert np.all(spans >= w - 1e-9) and np.all(spans <= w + 0.1 + 1e-9)
+    assert len(e) - 1 == pytest.approx(12.0 / w, abs=1.5)

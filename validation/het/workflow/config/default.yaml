@@ -3,10 +3,14 @@
 # each run is validation/het/scene.toml (its "choice" comments give the reasons).
 mode: default
 geometry: {l: 0.03, H: 0.01}            # m: the paper's l; H = l/3 (scene.toml)
-seeds: [2011, 2012, 2013, 2014]
+# A fixed design (issue 26): 6 seeds, so that the exact one-sided sign test over the seeds can reach
+# p = 1/64 = 0.016 (4 seeds: 0.0625, never below 0.05) and the Clopper-Pearson lower bound of a share
+# 6/6 = 0.61 > 0.5; no looking and adding.
+seeds: [2011, 2012, 2013, 2014, 2015, 2016]
 cohesions: [0.25, 1.01, 2.53]           # C/d, N/m (paper 2.4)
 dP: 0.2                                 # Pa (paper section 3)
-T: 40.0                                 # s simulated per run
+T: 60.0                                 # s simulated per run: at 40 s two of four samples at 2.53 N/m sat at
+                                        # Me/M0 = 0.45-0.62, still eroding; the highest cohesion needs T to decide (a)
 fields_seeds: 1                         # fields CSV (Fig. 4) for the first seed only
 checkpoint_minutes: 2.0                 # a killed run continues from its last checkpoint
 ms_per_step: 4.0                        # cost estimate of one LB step (ETA before the first run ends; Slurm time)

@@ -2,7 +2,9 @@
 # open (one at a time), grid convergence (d/10 and d/14) and the regime map over dP x cohesion.
 mode: full
 geometry: {l: 0.03, H: 0.01}
-seeds: [2011, 2012, 2013, 2014, 2015, 2016, 2017, 2018, 2019, 2020]
+# a fixed design of 20 seeds (issue 26): the sign test decides with 15 of 20 seeds agreeing (p = 0.021)
+seeds: [2011, 2012, 2013, 2014, 2015, 2016, 2017, 2018, 2019, 2020,
+        2021, 2022, 2023, 2024, 2025, 2026, 2027, 2028, 2029, 2030]
 cohesions: [0.25, 1.01, 2.53]
 dP: 0.2
 T: 80.0
@@ -20,23 +22,23 @@ variants:
   gap_paper: ["dem.bond_gap=\"paper\""]
   safety0.4: ["dem.safety=0.4"]
   h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
-# The studies run on the first four seeds at the lowest and highest cohesion over 40 s, as the default
-# mode's ensemble (their default level shares those seeds' runs of the regime map at the paper's dP): 8 paired runs
-# per level.
+# The studies run on the first six seeds (the default mode's: the sign test can decide at n = 6) at the
+# lowest and highest cohesion over 60 s (the default mode's T; their default level shares those seeds'
+# runs of the regime map at the paper's dP): 12 paired runs per level.
 studies:
   damping:
     choice: "Cundall local damping in the flow (dem.local_damping)"
-    seeds: [2011, 2012, 2013, 2014]
+    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 40.0
+    T: 60.0
     levels:
       - {label: "0 (default: the authors' practice, damped settling, undamped flow)", variant: base}
       - {label: "0.2 (YADE's default, also in the flow)", variant: damping0.2}
   radius_factor:
     choice: "hydrodynamic radius factor (coupling.radius_factor)"
-    seeds: [2011, 2012, 2013, 2014]
+    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 40.0
+    T: 60.0
     levels:
       - {label: "0.6", variant: rf0.6}
       - {label: "0.7 (default)", variant: base}
@@ -44,25 +46,25 @@ studies:
       - {label: "1.0", variant: rf1.0}
   wall_bonds:
     choice: "bonds between the sample and the walls (dem.bond_walls)"
-    seeds: [2011, 2012, 2013, 2014]
+    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 40.0
+    T: 60.0
     levels:
       - {label: "bonded to the walls (default)", variant: base}
       - {label: "no wall bonds", variant: nowallbonds}
   bond_gap:
     choice: "bond gap rule (dem.bond_gap)"
-    seeds: [2011, 2012, 2013, 2014]
+    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 40.0
+    T: 60.0
     levels:
       - {label: "stress_free (default)", variant: base}
       - {label: "paper", variant: gap_paper}
   de_safety:
     choice: "DE step safety factor (dem.safety)"
-    seeds: [2011, 2012, 2013, 2014]
+    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 40.0
+    T: 60.0
     levels:
       - {label: "0.8 (default)", variant: base}
       - {label: "0.4", variant: safety0.4}
@@ -73,6 +75,6 @@ grid:
     - {label: "h = l/600 (d/10, default)", variant: base, d_over_h: 10.1}
     - {label: "h = l/840 (d/14)", variant: h14, d_over_h: 14.2}
 regime:
-  seeds: [2011, 2012, 2013, 2014]
-  T: 40.0
+  seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+  T: 60.0
   dP: [0.1, 0.2, 0.4, 0.8]

@@ -45,7 +45,7 @@ def test_cluster_path_through_the_slurm_profile(tmp_path):
     assert all("--time=" in ln and "--cpus-per-task=1" in ln for ln in sub)
     assert sum("--job-name=het-run_first" in ln for ln in sub) == 1 and sum("--job-name=het-run " in ln for ln in sub) == 1, sub
     res = json.loads((tmp_path / "rep" / "validation" / "het" / "result.json").read_text())
-    assert len(res["findings"]) == 6
+    assert len(res["findings"]) == 8  # analysis/verdicts.py KEYS
     assert json.loads((tmp_path / "w" / "runs" / "s2011_C0.25_dP0.2_T0.01_base" / "het_meta.json")
                       .read_text())["status"] == "ok"
 

@@ -201,7 +201,9 @@ def fit_line(tau, rate, seed=0) -> LineFit:
 
 
 def fit_power(tau, rate, line: LineFit) -> PowerFit:
-    """rate = k (tau - tau_c)^m, least squares (scipy curve_fit), tau_c below the smallest tau."""
+    """rate = k (tau - tau_c)^m, least squares (scipy curve_fit), 0 <= tau_c < the smallest tau (a
+    critical stress is not negative; free, the intercept trades against m on a short noisy window),
+    0.05 <= m <= 20 (m at a bound: the window does not determine it; it is reported as fitted)."""
     from scipy.optimize import curve_fit
     n = tau.size
     if n < MIN_FIT_WINDOWS + 1:
@@ -210,12 +212,14 @@ def fit_power(tau, rate, line: LineFit) -> PowerFit:
         return PowerFit(False, "tau constant or no positive rate", n=n)
     t_min, span = float(np.min(tau)), float(np.ptp(tau))
     top = t_min - 1e-6 * span
-    bottom = t_min - 20.0 * span
+    bottom = 0.0
+    if top <= bottom:
+        return PowerFit(False, "the smallest tau of the window is not positive", n=n)
 
     def model(x, k, tc, m):
         return k * np.power(np.maximum(x - tc, 1e-300), m)  # rate = k (tau - tau_c)^m
 
-    tc0 = line.tau_c if line.ok and bottom < line.tau_c < top else t_min - 0.5 * span
+    tc0 = line.tau_c if line.ok and bottom < line.tau_c < top else 0.5 * top
     k0 = line.k_d if line.ok else max(float(np.max(rate)), 1e-12) / span
     try:
         p, _ = curve_fit(model, tau, rate, p0=[max(k0, 1e-12), tc0, 1.0],
@@ -227,7 +231,7 @@ def fit_power(tau, rate, line: LineFit) -> PowerFit:
 
 def fit_bonelli(t, D, dps_mean, L, rho_d) -> dict:
     """D(t) = 2 R(t) of Bonelli & Brivois (2008), R = R_c + (R0 - R_c) exp((t - t0)/t_er), fitted on the
-    fit window's snapshots; k_d = rho_d L / (t_er dP_s), tau_c = R_c dP_s / L (2D slot, bonelli.py)."""
+    fit window's snapshots (R_c >= 0: tau_c >= 0); k_d = rho_d L / (t_er dP_s), tau_c = R_c dP_s / L (2D slot, bonelli.py)."""
     from scipy.optimize import curve_fit
     if t.size < 4 or not (dps_mean > 0) or np.ptp(D) <= 0:
         return {"ok": False, "reason": "fewer than 4 snapshots, no growth or no pressure drop"}
@@ -239,8 +243,9 @@ def fit_bonelli(t, D, dps_mean, L, rho_d) -> dict:
 
     span = float(t[-1] - t0) or 1.0
     try:
-        p, _ = curve_fit(model, t, R, p0=[float(R[0]), float(R[0]) * 0.5, span],
-                         bounds=([0.0, -np.inf, 1e-6 * span], [np.inf, np.inf, 1e3 * span]), maxfev=20000)
+        with np.errstate(over="ignore", invalid="ignore"):  # trial t_er far below the window's span
+            p, _ = curve_fit(model, t, R, p0=[float(R[0]), float(R[0]) * 0.5, span],
+                             bounds=([0.0, 0.0, 1e-6 * span], [np.inf, np.inf, 1e3 * span]), maxfev=20000)
     except (RuntimeError, ValueError) as exc:
         return {"ok": False, "reason": f"no convergence ({exc.__class__.__name__})"}
     r0, rc, ter = (float(v) for v in p)

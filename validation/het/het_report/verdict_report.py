@@ -54,19 +54,24 @@ def _j(r):
 
 def run_rows(recs: list) -> tuple[list, list]:
     head = ["run", "status", "Me/M0 at T", "class (a)", "grain left in the last quarter", "residue on walls",
-            "lag Me - M_s [s]", "dP_s/dP first / last", "fit windows (end)", "max u/C in fit", "max u/C",
+            "lag Me - M_s [s]", "dP_s/dP at the fit window's start / end / last", "fit windows (end)", "max u/C in fit", "max u/C",
             "k_d [s/m] [95 % block bootstrap]", "tau_c [Pa] [95 %]", "R²", "m", "Bonelli k_d [s/m]",
             "Bonelli tau_c [Pa]", "Spearman(rate, D)", "end rate / peak"]
     rows = []
     for r in sorted(recs, key=lambda x: (x["C"], x["seed"])):
         j = _j(r)
         ln, pw, bo = j.get("line") or {}, j.get("power") or {}, j.get("bonelli") or {}
-        dps = [v for v in ((j.get("snap") or {}).get("dps_over_dP") or []) if v is not None]
+        sn = j.get("snap") or {}
+        ts, q = _arr(sn.get("t")), _arr(sn.get("dps_over_dP"))
+        ok = np.isfinite(ts) & np.isfinite(q)
+        ft = [x for x in (j.get("fit_t") or []) if x is not None]
+        dps = ([float(np.interp(x, ts[ok], q[ok])) for x in ft] + [float(q[ok][-1])]) if ok.any() and ft else []
         pk, end = j.get("peak_rate"), j.get("end_rate")
         rows.append([r["tag"], r.get("status"), _f(j.get("fraction_T")), verdicts.run_class_a(r),
-                     {None: "–", True: "yes", False: "no"}[j.get("left_last_quarter")],
+                     "– (emptied)" if r.get("emptied_at") is not None and r["emptied_at"] < 0.75 * r["T"]
+                     else {None: "–", True: "yes", False: "no"}[j.get("left_last_quarter")],
                      {None: "–", True: "yes", False: "no"}[j.get("residue_on_walls")], _f(j.get("lag")),
-                     (f"{_f(dps[0])} / {_f(dps[-1])}" if dps else "–") + (" (imposed)" if j.get("dps_source") == "imposed" else ""),
+                     (" / ".join(_f(x) for x in dps) if dps else "–") + (" (imposed)" if j.get("dps_source") == "imposed" else ""),
                      f"{j.get('fit_windows', 0)} ({j.get('fit_end_reason') or '–'})", _f(j.get("fit_max_u_over_c")),
                      _f(j.get("max_u_over_c")),
                      f"{_f(ln.get('k_d'))} [{_f(ln.get('k_d_lo'))}, {_f(ln.get('k_d_hi'))}]" if ln.get("ok")

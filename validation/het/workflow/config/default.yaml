@@ -9,8 +9,9 @@ geometry: {l: 0.03, H: 0.01}            # m: the paper's l; H = l/3 (scene.toml)
 seeds: [2011, 2012, 2013, 2014, 2015, 2016]
 cohesions: [0.25, 1.01, 2.53]           # C/d, N/m (paper 2.4)
 dP: 0.2                                 # Pa (paper section 3)
-T: 60.0                                 # s simulated per run: at 40 s two of four samples at 2.53 N/m sat at
-                                        # Me/M0 = 0.45-0.62, still eroding; the highest cohesion needs T to decide (a)
+T: 80.0                                 # s simulated per run, long enough for the highest cohesion to decide (a):
+                                        # at 40 s two of four samples at 2.53 N/m sat at Me/M0 = 0.45-0.62 still
+                                        # eroding, at 60 s seed 2011 at 0.899, still eroding (censored)
 fields_seeds: 1                         # fields CSV (Fig. 4) for the first seed only
 checkpoint_minutes: 2.0                 # a killed run continues from its last checkpoint
 ms_per_step: 4.0                        # cost estimate of one LB step (ETA before the first run ends; Slurm time)

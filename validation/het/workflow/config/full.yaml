@@ -23,14 +23,14 @@ variants:
   safety0.4: ["dem.safety=0.4"]
   h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
 # The studies run on the first six seeds (the default mode's: the sign test can decide at n = 6) at the
-# lowest and highest cohesion over 60 s (the default mode's T; their default level shares those seeds'
+# lowest and highest cohesion over 80 s (the default mode's T; their default level shares those seeds'
 # runs of the regime map at the paper's dP): 12 paired runs per level.
 studies:
   damping:
     choice: "Cundall local damping in the flow (dem.local_damping)"
     seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 60.0
+    T: 80.0
     levels:
       - {label: "0 (default: the authors' practice, damped settling, undamped flow)", variant: base}
       - {label: "0.2 (YADE's default, also in the flow)", variant: damping0.2}
@@ -38,7 +38,7 @@ studies:
     choice: "hydrodynamic radius factor (coupling.radius_factor)"
     seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 60.0
+    T: 80.0
     levels:
       - {label: "0.6", variant: rf0.6}
       - {label: "0.7 (default)", variant: base}
@@ -48,7 +48,7 @@ studies:
     choice: "bonds between the sample and the walls (dem.bond_walls)"
     seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 60.0
+    T: 80.0
     levels:
       - {label: "bonded to the walls (default)", variant: base}
       - {label: "no wall bonds", variant: nowallbonds}
@@ -56,7 +56,7 @@ studies:
     choice: "bond gap rule (dem.bond_gap)"
     seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 60.0
+    T: 80.0
     levels:
       - {label: "stress_free (default)", variant: base}
       - {label: "paper", variant: gap_paper}
@@ -64,7 +64,7 @@ studies:
     choice: "DE step safety factor (dem.safety)"
     seeds: [2011, 2012, 2013, 2014, 2015, 2016]
     cohesions: [0.25, 2.53]
-    T: 60.0
+    T: 80.0
     levels:
       - {label: "0.8 (default)", variant: base}
       - {label: "0.4", variant: safety0.4}
@@ -76,5 +76,5 @@ grid:
     - {label: "h = l/840 (d/14)", variant: h14, d_over_h: 14.2}
 regime:
   seeds: [2011, 2012, 2013, 2014, 2015, 2016]
-  T: 60.0
+  T: 80.0
   dP: [0.1, 0.2, 0.4, 0.8]

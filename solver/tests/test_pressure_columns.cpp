@@ -138,3 +138,38 @@ TEST(PressureColumns, BadValuesAreRefusedWithFileKeyAndReason) {
   EXPECT_NE(error_of({"output.pressure_columns_every=-1"}).find("key 'output.pressure_columns_every': must be >= 0"),
             std::string::npos);
 }
+
+TEST(PressureColumns, ResumedFromAStateEqualsTheUninterruptedFile) {
+  const scene::Scene sc =
+      scene::load_scene_text(kChannel, "channel.toml", {"output.pressure_columns=[1.05e-3, 2.0e-3]"});
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string whole = (dir / "lbde_pc_whole.csv").string(), cut = (dir / "lbde_pc_cut.csv").string();
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  {
+    sim::Model model(sc);
+    sim::PressureColumnReporter rep(whole, sc.output.pressure_columns, 2, model, io::TimeSeriesCsv::Open::fresh);
+    rep.observe(model, false);
+    for (int s = 1; s <= 6; ++s) model.step(), rep.observe(model, s == 6);
+  }
+  std::stringstream state(std::ios::in | std::ios::out | std::ios::binary), model_state(std::ios::in | std::ios::out | std::ios::binary);
+  {
+    sim::Model model(sc);
+    sim::PressureColumnReporter rep(cut, sc.output.pressure_columns, 2, model, io::TimeSeriesCsv::Open::fresh);
+    rep.observe(model, false);
+    for (int s = 1; s <= 3; ++s) model.step(), rep.observe(model, false);
+    io::BinWriter w(state);
+    rep.save_state(w);
+    model.save_state(model_state);
+    for (int s = 4; s <= 5; ++s) model.step(), rep.observe(model, false);  // written after the checkpoint: cut away
+  }
+  sim::Model model(sc);
+  model.load_state(model_state);
+  sim::PressureColumnReporter rep(cut, sc.output.pressure_columns, 2, model, io::TimeSeriesCsv::Open::resume);
+  io::BinReader r(state);
+  rep.load_state(r);
+  for (int s = 4; s <= 6; ++s) model.step(), rep.observe(model, s == 6);
+  EXPECT_EQ(slurp(cut), slurp(whole));
+}

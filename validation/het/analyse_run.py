@@ -166,7 +166,7 @@ def judge_block(run, a, out: dict, u_over_c) -> dict:
         "line": {k: (_num(v) if isinstance(v, float) else v) for k, v in vars(m.line).items()},
         "power": {k: (_num(v) if isinstance(v, float) else v) for k, v in vars(m.power).items()},
         "bonelli": {k: (_num(v) if isinstance(v, float) else v) for k, v in m.bonelli.items()},
-        "spearman_rate_D": _num(m.spearman_rate_D), "peak_rate": _num(m.peak_rate), "end_rate": _num(m.end_rate),
+        "spearman_rate_D": _num(m.spearman_rate_D), "spearman_rate_D_unstopped": _num(m.spearman_rate_D_unstopped), "peak_rate": _num(m.peak_rate), "end_rate": _num(m.end_rate),
         "fit_windows": int(sel.sum()), "fit_end_reason": m.fit_end_reason,
         "fit_t": [_num(m.win_t0[0]) if sel.any() else None, _num(m.win_t1[m.fit_end]) if sel.any() else None],
         "fit_max_u_over_c": _num(np.nanmax(m.win_mach[sel])) if sel.any() and np.isfinite(m.win_mach[sel]).any() else None,

@@ -96,6 +96,7 @@ class Measurement:
     power: PowerFit = field(default_factory=lambda: PowerFit(False, "no windows"))
     bonelli: dict = field(default_factory=dict)
     spearman_rate_D: float = float("nan")
+    spearman_rate_D_unstopped: float = float("nan")  # the same to D/H > 0.75 or u/C > MACH_MAX, past the peak
     peak_rate: float = float("nan")
     end_rate: float = float("nan")           # mean rate over the last END_SHARE of M_s
     lag: float | None = None                 # t_Me(LAG_LEVEL) - t_Ms(LAG_LEVEL) [s]
@@ -341,6 +342,10 @@ def measure(run: Run, D: np.ndarray, seed: int = 0) -> Measurement:
     ends = [(peak, "the rate's peak"), ((big[0] - 1) if big.size else nwin, "D/H > 0.75 next"),
             ((fast[0] - 1) if fast.size else nwin, f"u/C > {MACH_MAX:g} next")]
     out.fit_end, out.fit_end_reason = min(ends, key=lambda e: e[0])
+    # companion of finding (c): a window that ends at the rate's peak rises by construction; the same
+    # correlation up to the D/H or Mach end only
+    last = min(ends[1][0], ends[2][0])
+    out.spearman_rate_D_unstopped = erosion.spearman(out.win_rate[: last + 1], out.win_D[: last + 1])
     sel = out.fit_mask
     x, y = out.win_tau[sel], out.win_rate[sel]
     ok = np.isfinite(x) & np.isfinite(y)

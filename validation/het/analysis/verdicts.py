@@ -23,7 +23,9 @@ same packing (paired); a seed counts once, however often it appears.
      when the stock vanishes (mean rate over the last 10 % of M_s < 0.5 x peak): per cohesion and part,
      the exact sign test over the seeds (a run without the measure counts as a failure); reproduced
      when both parts give p < 0.05 for every cohesion, not reproduced when the opposite test gives
-     p < 0.05 for a part of some cohesion.
+     p < 0.05 for a part of some cohesion. Beside it (this suite's, no verdict): the fit window ends at
+     the rate's peak, so the rate rises across it by construction; the count of seeds with
+     Spearman(rate, D) > 0 over the windows up to D/H > 0.75 or u/C > 0.1 only, past the peak.
 (d)  the law is linear: the exponent m of rate = k (tau - tau_c)^m per run; per cohesion the
      distribution-free 95 % interval of the median m over the seeds (order statistics of the binomial;
      a run with no fit enters as +inf: it counts against); reproduced when every cohesion's interval
@@ -288,9 +290,12 @@ def finding_c(R: Records) -> Verdict:
             j = _j(r)
             pk, end = j.get("peak_rate"), j.get("end_rate")
             fall += pk is not None and end is not None and pk > 0 and end < END_DROP * pk
+        rho_u = [_j(r).get("spearman_rate_D_unstopped") for _, r in runs]
+        grow_u = sum(1 for x in rho_u if x is not None and x > 0)
         pg, pf = sign_p(grow, n), sign_p(fall, n)
         pg_o, pf_o = sign_p(n - grow, n), sign_p(n - fall, n)
         parts.append({"C": C, "n": n, "grows": grow, "falls": fall, "p_grow": pg, "p_fall": pf,
+                      "grows_past_peak": grow_u, "p_grow_past_peak": sign_p(grow_u, n),
                       "p_grow_opposite": pg_o, "p_fall_opposite": pf_o})
         vs.append(REPRODUCED if pg < ALPHA and pf < ALPHA else
                   NOT_REPRODUCED if pg_o < ALPHA or pf_o < ALPHA else UNDECIDED)
@@ -299,7 +304,9 @@ def finding_c(R: Records) -> Verdict:
     n = len(R.seeds)
     km = sign_min_k(n)
     text = "; ".join(f"C/d = {p['C']:g}: Spearman(rate, D) > 0 in {p['grows']}/{p['n']} (p = {p['p_grow']:.4f}), "
-                     f"end rate < {END_DROP:g} x peak in {p['falls']}/{p['n']} (p = {p['p_fall']:.4f})" for p in parts)
+                     f"end rate < {END_DROP:g} x peak in {p['falls']}/{p['n']} (p = {p['p_fall']:.4f}); beside it, not "
+                     f"stopped at the peak: Spearman > 0 in {p['grows_past_peak']}/{p['n']} (p = {p['p_grow_past_peak']:.4f})"
+                     for p in parts)
     eff = (f"per cohesion and part, >= {km}/{n} seeds" if km is not None else f"n = {n} cannot decide")
     return Verdict("c", "the rate grows while the pipe widens and falls when the stock vanishes", v,
                    "exact one-sided sign tests over the seeds, per cohesion and part", n, text, eff, parts)

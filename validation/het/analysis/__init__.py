@@ -12,5 +12,7 @@ Modules:
     law        least-squares fit of the erosion law rate = k_d (tau - tau_c) (eq. 9)
     bonelli    the analytic 2D-slot HET solution (Bonelli & Brivois 2008), for tests and overlays
     pipeline   analyse_run(): every measurement of one run, as one object
-    findings   the paper's findings (a)-(e), each checked against a set of runs
+    findings   the paper's findings (a)-(e), each checked against a set of runs (single-run report)
+    measure    the measurements the verdicts judge: M_s, dP_s, rate windows, the fit window, the fits
+    verdicts   the findings as exact and equivalence tests over the seeds of an ensemble
 """

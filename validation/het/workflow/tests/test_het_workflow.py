@@ -53,7 +53,7 @@ def test_cluster_path_through_the_slurm_profile(tmp_path):
     status = (tmp_path / "w" / "logs" / "slurm" / "status.log").read_text().splitlines()
     assert len(status) == 6 and all(": success (sacct)" in ln for ln in status), status
     res = json.loads((tmp_path / "rep" / "validation" / "het" / "result.json").read_text())
-    assert len(res["findings"]) == 6
+    assert len(res["findings"]) == 8  # analysis/verdicts.py KEYS
     assert json.loads((tmp_path / "w" / "runs" / "s2011_C0.25_dP0.2_T0.01_base" / "het_meta.json")
                       .read_text())["status"] == "ok"
 

@@ -225,7 +225,7 @@ def heatmap(ax, cells, lams, machs, title, value_key=None, label_re=False):
 
 def predicted_boundary(case, lams):
     """Ma_max(lambda) of the linear stability of the periodic operator about a uniform flow along a
-    lattice axis (verification/operator: lbde_operator boundary), for BGK and TRT (Lambda = 3/16)."""
+    lattice axis (verification/operator: lbde_operator boundary), for each operator of the maps (OPS)."""
     import os
     from pathlib import Path
     env = os.environ.get("LBDE_OPERATOR")  # else next to lbde's build tree, as the operator case finds it
@@ -233,8 +233,10 @@ def predicted_boundary(case, lams):
     if not exe.is_file():
         raise FileNotFoundError(f"lbde_operator not found at {exe} (build target lbde_operator)")
     out = {}
-    for model, extra in (("bgk", []), ("trt", ["--magic", repr(3.0 / 16.0)])):
-        proc = subprocess.run([str(exe), "boundary", "--model", model, "--lambdas", ",".join(map(repr, lams)),
+    for model, _ in OPS:
+        sets = OP_SETS[model]
+        extra = ["--magic", repr(sets["collision.magic"])] if "collision.magic" in sets else []
+        proc = subprocess.run([str(exe), "boundary", "--model", sets["collision.model"], "--lambdas", ",".join(map(repr, lams)),
                                "--thetas", "0", *extra], capture_output=True, text=True, timeout=1800)
         if proc.returncode != 0:
             raise RuntimeError(f"lbde_operator boundary failed: {proc.stderr}")

@@ -74,7 +74,10 @@ def analyse(run_dir: Path) -> dict:
                       "dem.bond_walls": dem.get("bond_walls"), "dem.bond_gap": dem.get("bond_gap"),
                       "dem.safety": dem.get("safety"), "domain.h": (sc.get("domain") or {}).get("h"),
                       "collision.lambda": (sc.get("collision") or {}).get("lambda"),
+                      "collision.model": (sc.get("collision") or {}).get("model"),
+                      "run.max_mach": (sc.get("run") or {}).get("max_mach"),
                       "dem_substeps": (summary.get("dem") or {}).get("substeps")}
+    out["adaptive_step"] = summary.get("adaptive_step")  # n_min, changes, u/C at the looks (summary.json)
     out["ms_per_step"] = (1000.0 * out["wall_time_s"] / out["steps"]) if out["steps"] and out["wall_time_s"] else None
     diverged = status == "diverged"
     run = rundata.load_run(run_dir, allow_diverged=diverged)
@@ -110,6 +113,15 @@ def analyse(run_dir: Path) -> dict:
     inside = grid <= t_end + 1e-12
     fr_grid = np.where(inside, np.interp(grid, t, frac) if t.size else 0.0, np.nan)
     out["series"] = {"t": _series(grid), "fraction": _series(fr_grid)}
+    # The LB step (run.max_mach: dt = n dt_DE, timeseries dt_lb, lb_substeps, lambda) and u/C (the paper's
+    # M, max_mach) on the same grid: n and lambda+ hold from one row to the next (step-wise), u/C as drawn.
+    if t.size:
+        row = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, t.size - 1)
+        uc = np.asarray(ts["max_mach"], dtype=float) if "max_mach" in ts else np.full(t.shape, np.nan)
+        out["series"]["u_over_C"] = _series(np.where(inside, uc[row], np.nan))
+        for col, key in (("lb_substeps", "lb_n"), ("lambda", "lambda_plus")):
+            if col in ts:
+                out["series"][key] = _series(np.where(inside, np.asarray(ts[col], dtype=float)[row], np.nan))
     if a is not None:
         fit = a.fit
         r_rate, r_d = a.growth_correlations()

@@ -486,6 +486,11 @@ def build(work: Path, cfg: dict):
             ("h2", "The measurements they judge (analysis/measure.py)"), ("p", vrep.measurement_text()),
             ("h2", "Per run"), ("table", rh, rrows)]
     Hbox = float((cfg.get("geometry") or {}).get("H", 0.01))
+    bound = ((main_recs[0].get("choices") or {}).get("run.max_mach") if main_recs else None)
+    add("step_control.png", vrep.fig_step_control(main_recs, e.cohesions, bound),
+        "u/C (the largest fluid speed over the lattice speed C = h/dt, the paper's M, bounded at 0.1 by "
+        "run.max_mach), the LB step n in DE steps (the scene's: n = coupling.substeps) and lambda+ "
+        "(lambda+ - 1/2 proportional to dt; TRT's Lambda = 0.36 kept) against time, every main run.")
     add("pressure_share.png", vrep.fig_pressure_share(main_recs, e.cohesions),
         "dP_s / dP against time: the share of the imposed drop that the sample carries (measured at x_in and "
         "x_out over the hole's cross-section); tau = R dP_s / L uses it.")

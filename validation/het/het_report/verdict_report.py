@@ -111,6 +111,33 @@ def fig_pressure_share(recs: list, cohesions: list):
     return fig
 
 
+def fig_step_control(recs: list, cohesions: list, bound):
+    """u/C, the LB step n (in DE steps) and lambda+ against time for every run (run.max_mach)."""
+    series = [(r, (r.get("series") or {})) for r in recs]
+    series = [(r, s) for r, s in series if s.get("u_over_C")]
+    if not series:
+        return None
+    fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.2), sharex=True)
+    for r, s in series:
+        k = cohesions.index(r["C"]) if r["C"] in cohesions else 0
+        first = r["seed"] == min(x["seed"] for x, _ in series if x["C"] == r["C"])
+        t = _arr(s.get("t"))
+        for ax, key in zip(axes, ("u_over_C", "lb_n", "lambda_plus")):
+            y = _arr(s.get(key))
+            if y.size == t.size:
+                ax.plot(t, y, "-", color=COLOURS[k % 6], lw=0.8, alpha=0.7,
+                        label=f"C/d = {r['C']:g} N/m" if first and key == "u_over_C" else None)
+    if bound:
+        axes[0].axhline(bound, color="k", ls=":", lw=1, label=f"run.max_mach = {bound:g}")
+    for ax, lab in zip(axes, ("u/C = u_max / (h/dt) [-]", "LB step n = dt_LB / dt_DE [-]", "lambda+ [-]")):
+        ax.set_ylabel(lab)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title("The paper's Mach number M = u/C and the adaptive LB step that holds it", fontsize=9)
+    axes[-1].set_xlabel("time t [s]")
+    return fig
+
+
 def fig_rate_tau_windows(recs: list, cohesions: list):
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     drawn = False

@@ -70,7 +70,7 @@ studies:
       - {label: "0.4", variant: safety0.4}
 grid:
   seeds: [2011, 2012, 2013, 2014]
-  T: 20.0
+  T: 40.0                              # t(Me/M0 = 0.25) observed at every cohesion (at 20 s 2.53 N/m is censored)
   levels:
     - {label: "h = l/600 (d/10, default)", variant: base, d_over_h: 10.1}
     - {label: "h = l/840 (d/14)", variant: h14, d_over_h: 14.2}

@@ -7,8 +7,10 @@ regime map, the Mach and Reynolds numbers reached.
 
 Reads CAMPAIGN_DIR/runs/<tag>/analysis.json (analyse_run.py) for every run of the configuration
 (workflow/campaign.py) and writes REPORTS/validation/het/: result.json (the harness schema, kind
-"validation"), report.md, report.html (figures inlined) and the figures. The verdict is pass only if
-every finding is reproduced; the exit status is 0 whenever the report was written.
+"validation"), report.md, report.html (figures inlined) and the figures. The findings' verdicts
+(analysis/verdicts.py) are in result.json "findings" and on the first screen; the case's verdict is
+the pipeline's (every run analysed, every run ok or diverged), never a finding's; the exit status is
+0 whenever the report was written.
 """
 from __future__ import annotations
 
@@ -73,10 +75,6 @@ def load(work: Path, tags) -> dict:
 def ens(recs, boot) -> ensemble.Ensemble:
     return ensemble.Ensemble(recs, resamples=int(boot.get("resamples", 4000)),
                              level=float(boot.get("level", 0.95)), seed=int(boot.get("seed", 0)))
-
-
-def verdict_cell(fd) -> str:
-    return fd.verdict.upper()
 
 
 # ----------------------------------------------------------------------------- figures
@@ -192,11 +190,6 @@ def collapse_score(recs, xkey) -> tuple[float, int]:
 
 
 # ----------------------------------------------------------------------------- sections
-
-def findings_rows(found) -> list:
-    return [[f"({fd.key}) {fd.statement}", fd.ci.text(), fd.criterion.text(), verdict_cell(fd), fd.details]
-            for fd in found]
-
 
 def quantity_rows(e: ensemble.Ensemble) -> list:
     rows = []

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import bonelli, diameter, erosion, linefit
+from . import erosion, linefit
 from .rundata import Run, read_csv
 
 ONSET_FRACTION = 0.01     # erosion has started: the sample lost 1 % of its mass

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from harness import figures as hfig  # noqa: F401  (sets the Agg backend before pyplot)
+from harness import figures as _hfig  # noqa: F401  (sets the Agg backend before pyplot)
 
 import matplotlib.pyplot as plt  # noqa: E402
 

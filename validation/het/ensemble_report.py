@@ -448,9 +448,18 @@ def build(work: Path, cfg: dict):
         num = ("Numerical uncertainty: the grid convergence study (h = d/10 against d/14) runs in the full mode "
                "only (ci/report --full); not measured in this mode.")
     mach_studies = [n for n in camp.studies if "mach" in n.lower()]
-    num += (f" Mach study: {', '.join(mach_studies)} (Studies below)." if mach_studies else
-            " Mach study (issue 'Mach-bounded runs': the runs at another bound run.max_mach): not in this "
-            "mode's configuration.")
+    for name in mach_studies:  # each other bound against the default one, paired per seed and cohesion
+        lv = camp.studies[name]["levels"]
+        base = next((x for x in lv if x["variant"] == "base"), None)
+        for other in (x for x in lv if base is not None and x is not base):
+            if not all(t in runs for t in base["tags"] + other["tags"]):
+                continue
+            out = grid_compare(base, other, runs, boot)
+            num += (f" Mach study ({name}), {other['label']} against {base['label']}: relative change of t(0.25) "
+                    f"{_ci(out['t25'])}, of k_d {_ci(out['k_d'])}, mean |D - D_default| / H {_ci(out['D'])}.")
+    if not mach_studies:
+        num += (" Mach study (issue 'Mach-bounded runs': the runs at another bound run.max_mach): in the full "
+                "mode only (ci/report --full); not in this mode's configuration.")
     sd_t25 = [e.quantity("t25", C) for C in e.cohesions]
     spread = "; ".join(f"C/d = {C:g}: sd/mean of t(0.25) = {_f(d['sd'] / d['mean'] if d['mean'] else float('nan'), '.2f')}"
                        for C, d in zip(e.cohesions, sd_t25) if d["censored"] == 0)

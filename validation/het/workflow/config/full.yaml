@@ -21,7 +21,10 @@ variants:
   nowallbonds: ["dem.bond_walls=false"]
   gap_paper: ["dem.bond_gap=\"paper\""]
   safety0.4: ["dem.safety=0.4"]
-  h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1)
+  h14: ["domain.h=3.5714285714285716e-05"]      # l/840: d_mean/h = 14.2 (base: l/600, d_mean/h = 10.1);
+                                                # the same Mach bound as base: the grid study isolates h
+  mach0.05: ["run.max_mach=0.05"]               # half the paper's bound: compressibility error ~ M^2, a quarter
+  nobound: ["run.max_mach=0"]                   # the fixed step (TRT Lambda = 0.36 at lambda = 1.1 = the paper's BGK)
 # The studies run on the first six seeds (the default mode's: the sign test can decide at n = 6) at the
 # lowest and highest cohesion over 80 s (the default mode's T; their default level shares those seeds'
 # runs of the regime map at the paper's dP): 12 paired runs per level.
@@ -68,6 +71,15 @@ studies:
     levels:
       - {label: "0.8 (default)", variant: base}
       - {label: "0.4", variant: safety0.4}
+  mach_bound:
+    choice: "the Mach bound of the adaptive LB step (run.max_mach; paper: M = u/C <= 0.1)"
+    seeds: [2011, 2012, 2013, 2014, 2015, 2016]
+    cohesions: [0.25, 2.53]
+    T: 80.0
+    levels:
+      - {label: "u/C <= 0.05", variant: mach0.05}
+      - {label: "u/C <= 0.1 (default, the paper's)", variant: base}
+      - {label: "no bound (the fixed step: u/C up to about 0.5)", variant: nobound}
 grid:
   seeds: [2011, 2012, 2013, 2014]
   T: 40.0                              # t(Me/M0 = 0.25) observed at every cohesion (at 20 s 2.53 N/m is censored)

@@ -43,6 +43,13 @@ Checks (lattice units; thresholds are the named constants below)
         uniform offset (16 Lambda - 3) g / (24 nu) (Ginzburg & d'Humieres, Phys. Rev. E 68, 066614
         (2003)), within OFFSET_LIMIT of u_max; exact at Lambda = 3/16. The largest |z| of J at the
         steady state: the bounded domain's own stability margin (<= 1 + SPECTRUM_SLACK).
+        A fixed disk through the coupling's links (simple and Bouzidi bounce-back) in a channel: the
+        closed domain's step is homogeneous of degree 1 (f^eq, the Guo source with F = rho g and the
+        links scale with rho), so its steady states are rays S(f) = z f; Newton solves for (f, z)
+        with the mass fixed. z = 1 for simple bounce-back (mass conserved: |z - 1| <= GROWTH_Z_LIMIT);
+        Bouzidi's interpolation does not conserve mass and z - 1 is its mass change per step. The
+        marched solver's mass growth equals z and its state (scaled to the mass) equals f, and the
+        largest |z| of J at that state equals z.
 """
 import json
 import math
@@ -75,7 +82,8 @@ STABLE_SLACK = 1e-9          # at 0.9 u_max the perturbation does not grow
 FIXED_LIMIT = 1e-15          # max |S(f) - f| of the Newton solution
 MARCH_LIMIT = 1e-13          # max |f_marched - f_exact|
 OFFSET_LIMIT = 1e-9          # |offset - (16 Lambda - 3) g / (24 nu)| / u_max
-SPECTRUM_SLACK = 1e-8        # largest |z| at the steady state <= 1 + this (differencing h = 1e-7)
+SPECTRUM_SLACK = 1e-8        # largest |z| at the steady state <= 1 + this (J by differences, h = 1e-5)
+GROWTH_Z_LIMIT = 1e-13       # |marched mass growth per step - z|, |z - 1| where mass is conserved
 
 CS = 1.0 / math.sqrt(3.0)
 PERIODIC = [  # (label, args)
@@ -310,6 +318,25 @@ def steady_part(case, tool, thr, variants):
         thr.append(th.at_most(f"(e) Zou-He channel, {label}: largest |z| at the steady state", s["spectral_radius"], 1 + SPECTRUM_SLACK))
     variants.append({"name": "(e) Zou-He channel 6 x 8: velocity inlet 0.02, pressure outlet, walls (top moving 0.01), "
                              "g = 1e-5 (error: |f_marched - f_exact|)", "rows": rows})
+    rows = []
+    for bb, label in (("simple", "simple bounce-back"), ("bouzidi", "Bouzidi bounce-back")):
+        s = tool("steady", case="disk", nx=12, ny=12, g=1e-5, bounce_back=bb, model="trt", **{"lambda": 0.8}, magic=0.1875)
+        rows.append(report.make_row(12, s["march_vs_exact"], None, None, scheme=label, growth_factor_z=s["growth_factor_z"],
+                                    z_minus_1=s["growth_factor_z"] - 1, march_mass_growth=s["march_mass_growth_per_step"],
+                                    fixed_point_residual=s["fixed_point_residual"], spectral_radius=s["spectral_radius"],
+                                    second_abs_z=s["second_abs_z"], newton_wall_s=s["newton_wall_s"],
+                                    march_wall_s=s["march_wall_s"]))
+        thr.append(th.at_most(f"(e) fixed disk ({label}): |S(f) - z f| of the Newton solution", s["fixed_point_residual"], FIXED_LIMIT))
+        thr.append(th.at_most(f"(e) fixed disk ({label}): |f_marched (scaled to the mass) - f_exact|", s["march_vs_exact"], MARCH_LIMIT))
+        thr.append(th.at_most(f"(e) fixed disk ({label}): |marched mass growth per step - z|",
+                              abs(s["march_mass_growth_per_step"] - s["growth_factor_z"]), GROWTH_Z_LIMIT))
+        thr.append(th.at_most(f"(e) fixed disk ({label}): |largest |z| of J at the steady ray - z|",
+                              abs(s["spectral_radius"] - s["growth_factor_z"]), SPECTRUM_SLACK))
+        if bb == "simple":
+            thr.append(th.at_most("(e) fixed disk (simple bounce-back): |z - 1| (mass conserved)",
+                                  abs(s["growth_factor_z"] - 1), GROWTH_Z_LIMIT))
+    variants.append({"name": "(e) fixed disk (radius 2.64, off the node symmetry) in a 12 x 12 channel, periodic x, walls, "
+                             "g = 1e-5, TRT lambda 0.8, Lambda 3/16 (error: |f_marched - f_exact|)", "rows": rows})
     fig, ax = figures._new("(e) Halfway bounce-back offset of the Poiseuille profile, TRT")
     Ls = np.linspace(0.0, 1.05, 50)
     ax.plot(Ls, (16 * Ls - 3) / 24, "-", color="0.3", label="(16 Lambda - 3) / 24")
@@ -348,8 +375,11 @@ def body(case):
         "The shear wave along x with u0 along x is an exact nonlinear solution of the Navier-Stokes equations (the "
         "u_y^2 terms enter Pi_yy only), so the measured deviation from z^n is far below the a^2 bound; its deviation "
         "from the continuum exp(-nu k^2 t) is the O(k^2) viscosity error of (b).",
-        "Not covered here: spectra with simple / Bouzidi bounce-back on a fixed disk (the coupling's links), and the "
-        "adaptive-step HET's lambda range (issue 'Mach-bounded runs'), which are not on this branch.",
+        "Fixed disk, simple bounce-back: the largest |z| of J is 1 + 3.0e-9, the same with differencing steps 1e-7 "
+        "and 1e-5: the conditioning of eigenvalues on the unit circle (the conserved mass, the staggered mode) in a "
+        "dense eigensolver, not growth: the marched mass grows by 1.1e-16 per step and the marched state is steady to "
+        "1e-16. Bouzidi's z - 1 (table) is a real mass change per step of its interpolation in this closed domain.",
+        "Not covered here: the adaptive-step HET's lambda range (issue 'Mach-bounded runs'), not on this branch.",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 

@@ -24,6 +24,20 @@ std::unique_ptr<lb::Fluid> FluidSpec::make() const {
         lb::Side::Left, std::vector<double>(ny, inlet_ux), std::vector<double>(ny, 0.0))));
   if (zou_he_right_pressure)
     b.push_back(std::make_unique<lb::ZouHeBoundary>(lb::ZouHeBoundary::pressure(lb::Side::Right, outlet_rho)));
+  if (disk_r > 0) {
+    auto g = std::make_shared<coupling::DiskGeometry>();
+    g->resize(1);
+    g->x[0] = disk_x; g->y[0] = disk_y; g->r[0] = disk_r;
+    g->vx[0] = g->vy[0] = g->omega[0] = 0.0;
+    auto m = std::make_shared<coupling::SolidMap>(nx, ny);
+    std::vector<coupling::NodeChange> changes;
+    m->update(*g, changes);
+    auto pb = std::make_unique<coupling::ParticleBoundary>(*m, *g, disk_scheme);
+    pb->rebuild_links(lb::Lattice(nx, ny), changes);
+    b.push_back(std::move(pb));
+    maps.push_back(m);
+    disks.push_back(g);
+  }
   return std::make_unique<lb::Fluid>(nx, ny, std::move(sweep), std::move(b), gx, gy, storage);
 }
 

@@ -9,6 +9,7 @@
 #include "lattice_symbol.hpp"
 #include "lb/fluid.hpp"
 #include "lb/side.hpp"
+#include "coupling/particle_boundary.hpp"
 
 namespace lbde::verification {
 
@@ -22,6 +23,13 @@ struct FluidSpec {
   bool zou_he_left_velocity = false, zou_he_right_pressure = false;
   double inlet_ux = 0.0, outlet_rho = 1.0;
   double gx = 0.0, gy = 0.0;  // Guo body force per unit mass
+  // A fixed disk (radius > 0) through the coupling's own links (coupling::ParticleBoundary):
+  // centre in node-index coordinates, radius in lattice units, simple or Bouzidi bounce-back.
+  double disk_x = 0, disk_y = 0, disk_r = 0;
+  coupling::BounceBack disk_scheme = coupling::BounceBack::simple;
+  // The disk's map and geometry, which its boundary operator reads: owned here, made by make().
+  mutable std::vector<std::shared_ptr<coupling::SolidMap>> maps;
+  mutable std::vector<std::shared_ptr<coupling::DiskGeometry>> disks;
   lb::Storage storage = lb::Storage::two_lattice;
   std::unique_ptr<lb::Fluid> make() const;
 };

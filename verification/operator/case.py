@@ -379,6 +379,10 @@ def body(case):
         "and 1e-5: the conditioning of eigenvalues on the unit circle (the conserved mass, the staggered mode) in a "
         "dense eigensolver, not growth: the marched mass grows by 1.1e-16 per step and the marched state is steady to "
         "1e-16. Bouzidi's z - 1 (table) is a real mass change per step of its interpolation in this closed domain.",
+        "Stability boundary: for lambda >= 0.7 (BGK, and TRT at both Lambda) it is |u0| = 1 - c_s = 0.4226 "
+        "(Ma_max = 0.732) along both directions: the downstream sound speed |u0| + c_s then reaches the lattice "
+        "speed 1, a CFL-type limit of the streaming; below lambda = 0.7 the limit is lower and depends on direction "
+        "and, for TRT, on Lambda (table). Not a threshold: no published figure is checked here.",
         "Not covered here: the adaptive-step HET's lambda range (issue 'Mach-bounded runs'), not on this branch.",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes

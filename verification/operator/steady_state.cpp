@@ -1,10 +1,10 @@
-// cmd_steady: the exact discrete steady state of the solver's step f = S(f), by Newton's method
-// with Eigen's sparse LU on (I - J) (J = dS/df by central differences of lb::Fluid::step(); a mass
-// row borders the system where S conserves mass and I - J is singular), against the time-marched
-// solver; and, for plane Poiseuille flow, the offset of the discrete profile from the parabola
-// against the TRT halfway bounce-back result (16 Lambda - 3) g / (24 nu)... (see the case).
-#include <Eigen/Sparse>
+// cmd_steady: the exact discrete steady state of the solver's step, by Newton's method with Eigen's
+// sparse LU (J = dS/df by central differences of lb::Fluid::step()): S(f) = f with Zou-He sides;
+// S(f) = z f with the mass fixed in closed domains (the step is homogeneous of degree 1, z = 1 where
+// the boundaries conserve mass). Compared with the time-marched solver, and the spectrum of J at the
+// steady state. The case (case.py) compares the Poiseuille profile with the TRT bounce-back offset.
 #include <Eigen/Eigenvalues>
+#include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <chrono>

@@ -124,3 +124,13 @@ def test_torque_stop_and_wall_density(lbde, tmp_path):
     # the paper's local density: the mass and the torque drift at a steady rate, reported apart
     assert mass[1][-1] / mass[1][0] - 1 > 1e-5
     assert s1["steady_check"]["iteration_error"]["drift"] > 100 * (s0["steady_check"]["iteration_error"]["drift"] or 1e-12)
+
+
+def test_torque_stop_resumed_from_a_checkpoint_is_the_uninterrupted_run(lbde, tmp_path):
+    # the last checkpoint (every 1000 steps) lies between two checks (every 720): the resumed run
+    # needs the monitor's history from the checkpoint to stop at the same step with the same estimate
+    from test_resume import resume_from_last_checkpoint
+    text = DISK.replace("monitor_every = 720", "monitor_every = 720\ncheckpoint_every = 1000")
+    ref = resume_from_last_checkpoint(lbde, tmp_path, text)
+    s = json.loads((ref / "summary.json").read_text())
+    assert s["converged"] and s["checkpoint_step"] < s["steps"] and s["steady_check"]["iteration_error"]["checks"] >= 5

@@ -9,7 +9,8 @@
 
 namespace lbde::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 4;  // 3: two-step steady check; 4: coupler timers per phase
+inline constexpr std::uint32_t kCheckpointVersion = 5;  // 3: two-step steady check; 4: coupler timers per phase;
+                                                        // 5: the steady-state monitor (run.steady_quantity)
 
 
 void write_checkpoint_file(const std::string& path, const std::string& payload);

@@ -192,6 +192,7 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
 RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<std::unique_ptr<Reporter>>& reporters,
                    const LoopOptions& opt, LoopState& st) {
   RunResult& res = st.res;
+  res.steady = st.monitor.estimate(), res.steady_fields = st.monitor.fields_estimate();
   if (st.main_done) return res;  // resumed in the output.mean_last phase
   long long target = run.steps;
   if (run.mode == scene::RunSpec::Mode::Time) target = std::llround(run.time / model.dt());
@@ -218,10 +219,11 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
       keep_previous(model, 0, check, st);
     }
     for (auto& r : reporters) r->observe(model, target == 0);
+    st.monitor.start(model, run);
     st.started = true;
   }
   ProgressReport progress(opt, "");
-  SteadyMonitor monitor(model, run);  // run.steady_quantity: what the steady check stops on
+  SteadyMonitor& monitor = st.monitor;  // run.steady_quantity: what the steady check stops on
   while (model.steps() < target && !st.main_done) {
     const auto ts = Clock::now();
     try {
@@ -331,6 +333,7 @@ void visit_loop_state(IO& io, S& st) {
   io.value(res.disk_speed_max), io.value(res.disk_fast_step), io.value(res.disk_fast_disk), io.value(res.period2);
   for (auto* m : {&st.before, &st.prev1, &st.prev2}) io.fields(m->rho), io.fields(m->ux), io.fields(m->uy);
   io.mean(st.mean);
+  io.monitor(st.monitor);
 }
 
 struct LoopWriter {
@@ -340,6 +343,7 @@ struct LoopWriter {
   void value(const T& v) { w.put(v); }
   void fields(const std::vector<double>& v) { w.vec(v); }
   void mean(const FieldMean& m) { m.save_state(w); }
+  void monitor(const SteadyMonitor& m) { m.save_state(w); }
 };
 
 struct LoopReader {
@@ -350,6 +354,7 @@ struct LoopReader {
   void value(T& v) { v = r.get<T>(what); }
   void fields(std::vector<double>& v) { v = r.vec<double>(what); }
   void mean(FieldMean& m) { m.load_state(r); }
+  void monitor(SteadyMonitor& m) { m.load_state(r); }
 };
 
 }  // namespace

@@ -56,6 +56,7 @@ struct LoopState {
   lb::MacroFields prev1, prev2;  // steady runs: the fields one and two steps before the next check
   bool main_done = false;  // the stopping rule held; the output.mean_last phase follows
   FieldMean mean;          // output.mean_last: the running sum of the snapshots
+  SteadyMonitor monitor;   // steady runs: run.steady_quantity's history (sim/steady_monitor.hpp)
   void save_state(io::BinWriter& w) const;
   void load_state(io::BinReader& r);
 };

@@ -24,7 +24,8 @@ double tail(double second, double rate) {
 
 }  // namespace
 
-SteadyMonitor::SteadyMonitor(const Model& model, const scene::RunSpec& run) : every_(std::max(1LL, run.check_every)) {
+void SteadyMonitor::start(const Model& model, const scene::RunSpec& run) {
+  every_ = std::max(1LL, run.check_every);
   kind_ = run.steady_quantity == "torque" ? Kind::torque
           : run.steady_quantity == "column_flux" ? Kind::column_flux : Kind::fields;
   est_.quantity = run.steady_quantity;
@@ -111,6 +112,50 @@ bool SteadyMonitor::check(double res_residual, double res_period2, double tol) {
   filtered_before_ = std::move(m);
   hist_.update(est_, change);
   return est_.checks >= 5 && est_.estimate < tol;
+}
+
+namespace {
+
+template <class IO, class E>
+void visit_estimate(IO& io, E& e) {
+  io.value(e.checks), io.value(e.value), io.value(e.change), io.value(e.rate), io.value(e.remaining);
+  io.value(e.drift), io.value(e.period2), io.value(e.estimate);
+}
+
+struct Writer {
+  io::BinWriter& w;
+  template <class T>
+  void value(const T& v) { w.put(v); }
+};
+
+struct Reader {
+  io::BinReader& r;
+  template <class T>
+  void value(T& v) { v = r.get<T>("the steady-state monitor"); }
+};
+
+}  // namespace
+
+void SteadyMonitor::save_state(io::BinWriter& w) const {
+  Writer io{w};
+  io.value(static_cast<std::int32_t>(kind_)), io.value(every_);
+  for (const auto& v : last_) w.vec(v);
+  w.vec(filtered_before_);
+  for (const History* h : {&hist_, &fields_hist_}) io.value(h->change), io.value(h->second), io.value(h->ratio);
+  visit_estimate(io, est_), visit_estimate(io, fields_);
+}
+
+void SteadyMonitor::load_state(io::BinReader& r) {
+  Reader io{r};
+  std::int32_t kind = 0;
+  io.value(kind), io.value(every_);
+  kind_ = static_cast<Kind>(kind);
+  for (auto& v : last_) v = r.vec<double>("the steady-state monitor");
+  filtered_before_ = r.vec<double>("the steady-state monitor");
+  for (History* h : {&hist_, &fields_hist_}) io.value(h->change), io.value(h->second), io.value(h->ratio);
+  visit_estimate(io, est_), visit_estimate(io, fields_);
+  fields_.quantity = "fields";
+  est_.quantity = kind_ == Kind::torque ? "torque" : kind_ == Kind::column_flux ? "column_flux" : "fields";
 }
 
 }  // namespace lbde::sim

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io/binary_io.hpp"
 #include "scene/scene.hpp"
 
 namespace lbde::sim {
@@ -35,7 +36,9 @@ struct SteadyEstimate {
 // the estimate only reported; torque / column_flux: the run stops when the estimate < run.steady_tol.
 class SteadyMonitor {
  public:
-  SteadyMonitor(const Model& model, const scene::RunSpec& run);
+  SteadyMonitor() = default;
+  // At the start of a run (not of a resumed one: its state comes from the checkpoint).
+  void start(const Model& model, const scene::RunSpec& run);
   bool watches_quantity() const { return kind_ != Kind::fields; }
   // After each step s (steady runs): keeps the quantity of the steps that end a check interval.
   void observe(const Model& model, long long s);
@@ -44,10 +47,13 @@ class SteadyMonitor {
   bool check(double res_residual, double res_period2, double tol);
   const SteadyEstimate& estimate() const { return est_; }
   const SteadyEstimate& fields_estimate() const { return fields_; }  // the filtered velocity field's, always
+  // The whole state, for a checkpoint (a resumed run stops where the uninterrupted one does).
+  void save_state(io::BinWriter& w) const;
+  void load_state(io::BinReader& r);
 
  private:
-  enum class Kind { fields, torque, column_flux } kind_;
-  long long every_;
+  enum class Kind { fields, torque, column_flux } kind_ = Kind::fields;
+  long long every_ = 1;
   std::vector<double> sample(const Model& model) const;
   std::vector<double> last_[3];  // q(t-2), q(t-1), q(t)
   std::vector<double> filtered_before_;

@@ -96,7 +96,7 @@ def octave_resolutions(k: int, mode: str) -> list:
 
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure", "scheme"))
 
 REFERENCE = {
     "description": "Steady hydrodynamic torque on a disk rotating at imposed Omega at the quarter-turn "

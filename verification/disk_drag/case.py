@@ -40,6 +40,11 @@ Thresholds (named constants below, next to the reference)
     bouzidi: C_D error <= 1 % at N = 20, <= 0.5 % at N = 40 (full mode)
     every run settled: |mean over last period - mean over the period before| / C_D <= SETTLE_LIMIT
     C_L and dp are reported with their errors (no threshold).
+    Error budget (harness/budget.py): every C_D with its discretization error (against the reference)
+    and its iteration error: the means of the last PERIODS = 7 acoustic periods oscillate as they
+    converge, so their remaining change comes from the geometric rate of the envelope of their
+    changes (max over pairs); iteration error <= 1 % of the discretization error for every run.
+    No round-off runs here (reported as not measured).
 """
 import math
 import sys
@@ -49,7 +54,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -59,6 +64,7 @@ RESOLUTIONS = {"gate": [10, 20], "full": [10, 20, 40]}  # N = D / h; N = 40 cost
 EXTENDED = [80]          # with --extended: ~10-15 min per scheme on one core
 RUN_TIME = 20.0          # s of physical time per run
 SETTLE_LIMIT = 5e-4      # a tenth of the tightest C_D threshold
+PERIODS = 7              # acoustic periods whose means give the iteration error (6 changes: 3 envelope pairs)
 PRESSURE_REACH = 0.25    # x D: the stretch of fluid nodes the surface pressure is fitted on
 
 # --- reference (John & Matthies 2001 digits of Schaefer & Turek 1996, test 2D-1) --------------
@@ -72,7 +78,7 @@ CD_LIMITS = {"simple": {20: 0.05, 40: 0.025}, "bouzidi": {20: 0.01, 40: 0.005}}
 SCHEMES = [("bouzidi", "Bouzidi interpolated bounce-back"), ("simple", "simple bounce-back (Ladd)")]
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Drag coefficient C_D = 2 F_x/(rho U_mean^2 D), lift coefficient C_L = 2 F_y/(rho "
@@ -130,13 +136,20 @@ def measure(run, n, lp, geo) -> dict:
     fx, fy = forces["fx"], forces["fy"]                                      # two-step averaged (paper 2.2)
     cd, cl = fx[-w:].mean() / q, fy[-w:].mean() / q
     cd_prev = fx[-2 * w:-w].mean() / q
+    # iteration error: the means of the last PERIODS acoustic periods converge while oscillating
+    # (the ringing beats with the window); their remaining change from the geometric rate of the
+    # envelope of their changes (harness/budget.envelope_tail_estimate)
+    k = min(PERIODS, len(fx) // w)
+    means = [fx[len(fx) - (i + 1) * w:len(fx) - i * w].mean() / q for i in reversed(range(k))]
+    remaining, rate = budget.envelope_tail_estimate(means)
     lat = run.summary["lattice"]
     mean = runner.Fields.from_csv(run.out / "fields_mean.csv", int(lat["nx"]), int(lat["ny"]))
     reach = PRESSURE_REACH * geo["D"]
     dp = surface_pressure(mean, 0.15, 0.2, -1, reach) - surface_pressure(mean, 0.25, 0.2, +1, reach)
     return {"error": abs(cd / CD_REF - 1.0), "C_D": float(cd), "C_L": float(cl),
             "C_L_err": abs(cl / CL_REF - 1.0), "dp_Pa": dp, "dp_err": abs(dp / DP_REF - 1.0),
-            "settle": abs(cd - cd_prev) / cd, "lambda": lp["lambda"], "u_lattice": lp["u"],
+            "settle": abs(cd - cd_prev) / cd, "iteration_error": remaining / cd, "envelope_rate": rate,
+            "lambda": lp["lambda"], "u_lattice": lp["u"],
             "t": forces["time"], "cd_t": fx / q}
 
 
@@ -182,6 +195,12 @@ def body(case):
         work.append({"label": label, "error": errors, "wall": [r.summary["wall_time_s"] for r in runs]})
     thr.append(th.at_most("every run settled: change of the period-mean C_D over the last period",
                           settle, SETTLE_LIMIT))
+    bud = budget.Budget()
+    for scheme, (label, runs, meas) in results.items():
+        for n, m in zip(ns, meas):
+            bud.add(f"{label}: C_D", n, m["C_D"], m["error"], "John & Matthies (2001)", m["iteration_error"])
+    thr.append(bud.threshold())
+    variants.append(bud.variant(perturbation="– (no round-off runs in this case: not measured)"))
 
     notes = []
     if case.mode == "gate":

@@ -138,3 +138,21 @@ def l2_iteration_error(run, u_ref) -> float:
     u_max = float(np.max(np.hypot(f.ux, f.uy)))
     rms = float(np.sqrt(np.mean(np.asarray(u_ref, dtype=float) ** 2)))
     return steady_iteration_error(run.summary, "iteration_error_fields") * u_max / rms
+
+
+def envelope_tail_estimate(values, group: int = 2) -> tuple:
+    """Remaining change of a sampled sequence that converges while oscillating (the period means
+    of a force ringing with a slowly damped acoustic mode): the envelope E_j = max |d| over groups of
+    `group` successive changes (from the last one back), its geometric rate r = the larger of the
+    last two ratios E_j / E_j-1, and remaining <= group x E_last x r / (1 - r) (each later group
+    adds at most group x its envelope); 10 x group x E_last when r >= 1. (remaining, rate)."""
+    v = [float(x) for x in values]
+    d = [abs(b - a) for a, b in zip(v, v[1:])]
+    env = [max(d[len(d) - (j + 1) * group:len(d) - j * group]) for j in range(len(d) // group)][::-1]
+    if len(env) < 3:
+        return math.inf, math.nan
+    ratios = [env[k] / env[k - 1] if env[k - 1] > 0 else math.nan for k in (len(env) - 2, len(env) - 1)]
+    r = max(ratios) if all(math.isfinite(x) for x in ratios) else math.nan
+    if math.isfinite(r) and r < 1.0:
+        return group * env[-1] * r / (1.0 - r), r
+    return 10.0 * group * env[-1], r

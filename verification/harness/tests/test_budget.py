@@ -60,3 +60,11 @@ def test_exact_figure_bounds_its_iteration_error_by_itself():
     assert b.threshold()["pass"]
     row = b.add("not exact", 32, 1e-12, discretization=0.0, source="exact", iteration=2.5e-11, floor=1e-11)
     assert row["iteration_error"] == 2.5e-11 and not b.threshold()["pass"]
+
+
+def test_envelope_tail_estimate_bounds_an_oscillating_geometric_sequence():
+    # q_k = 1 + 0.5^k cos(2 pi k / 3): the changes oscillate in sign and size, the envelope halves
+    q = [1.0 + 0.5**k * math.cos(2 * math.pi * k / 3) for k in range(12)]
+    rem, rate = budget.envelope_tail_estimate(q)
+    assert 0 < rate < 1 and rem >= abs(1.0 - q[-1])
+    assert budget.envelope_tail_estimate(q[:5])[0] == math.inf  # fewer than three groups

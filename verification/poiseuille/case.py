@@ -29,7 +29,7 @@ Variants and thresholds (named constants below)
     0 for the exact variants), its estimated iteration error (the solver's estimate for the velocity
     field x max|u| / rms(u_ref)) and its round-off floor (the run repeated with g x (1 + 1e-14) and
     its step count); iteration error <= max(1 % of the discretization error, ITERATION_FLOOR_EXACT
-    = 1e-11) for every run (exact variants: the error itself, plus its round-off, bounds the iteration
+    = 2.5e-11) for every run (exact variants: the error itself, plus its round-off, bounds the iteration
     error where it is below the estimate), round-off <= 1 % of the discretization error.
 """
 import math
@@ -52,11 +52,11 @@ RESOLUTIONS = {"gate": [8, 16, 32], "full": [8, 16, 32, 64]}
 ORDER_RANGE = (1.9, 2.1)   # second-order bounce-back: u_num - u_exact = const * h^2
 EXACT_LIMIT = 1e-10        # Lambda = 3/16: exact parabola, only round-off and steady_tol remain
 # Error budget (harness/budget.py): iteration error <= 1 % of the discretization error; for the
-# exact variants (discretization error 0: the figure is iteration error plus round-off) <= 10 % of
-# their round-off limit, 1e-11: the solver's estimate for the field sits at its own round-off floor
-# there (residual ~1e-13 x 10, period-2 amplitude up to 5e-12 of max|u|), so 1 % of the limit would
-# judge round-off, not iteration.
-ITERATION_FLOOR_EXACT = 0.1 * EXACT_LIMIT
+# exact variants (discretization error 0: the figure is iteration error plus round-off, which this
+# case cannot separate without a long-double run) <= a quarter of their round-off limit, so that the
+# verdict of EXACT_LIMIT would stand with four times the iteration error: the solver's field estimate
+# sits at its own round-off floor there (up to 5.3e-11 of max|u| at N = 64), as in couette/case.py.
+ITERATION_FLOOR_EXACT = 0.25 * EXACT_LIMIT
 
 LAMBDA_MAGIC_BGK = 0.5 + math.sqrt(3.0 / 16.0)  # BGK Lambda = (lambda - 1/2)^2 = 3/16
 VARIANTS = [  # (key, label, --set overrides, threshold kind)

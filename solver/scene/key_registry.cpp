@@ -127,7 +127,9 @@ const std::vector<KeySpec>& key_registry() {
        "start or a Zou-He side excites and which would otherwise hold u(t) - u(t - check_every) far above "
        "steady_tol, is cancelled (to (e/2)^2 of its amplitude for a frequency pi + e). summary.json "
        "(steady_check) gives the amplitude of that mode at the stop, period2_amplitude = "
-       "max|u(t) - u(t-1)| / 2 / max|m(t)|; the output fields keep it (output.mean_last averages it out)."},
+       "max|u(t) - u(t-1)| / 2 / max|m(t)|; the output fields keep it (output.mean_last averages it out). "
+       "This is the rule of run.steady_quantity = \"fields\" (the default); the other quantities judge "
+       "steady_tol against the estimated iteration error of the quantity instead."},
       {"run.check_every", "integer", "-", "100", "Steps between two steady-state checks."},
       {"run.steady_quantity", "string", "-", "\"fields\"",
        "What run.steady_tol judges. \"fields\": the filtered field residual above. \"torque\" (the disks' "

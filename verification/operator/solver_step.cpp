@@ -33,6 +33,9 @@ void SolverStep::load(const std::vector<double>& f) {
       }
   std::istringstream in(image_);
   fluid_->load_state(in);
+  // The image's layout is inferred (the arrays last); read the state back so that a change of the
+  // fluid's state format fails here instead of analysing another state.
+  if (state() != f) throw std::runtime_error("SolverStep: the fluid's state image has an unexpected layout");
 }
 
 void SolverStep::step(const std::vector<double>& f, std::vector<double>& out, int steps) {

@@ -25,6 +25,7 @@ add_test(NAME validation.het.slurm
           --basetemp=${CMAKE_CURRENT_BINARY_DIR}/work/het-slurm ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests/test_real_slurm.py)
 set_tests_properties(validation.het.slurm PROPERTIES LABELS validation
   ENVIRONMENT "MPLBACKEND=Agg;OMP_NUM_THREADS=1;LBDE=$<TARGET_FILE:lbde>" TIMEOUT 900
+  COST 1000  # about 4 min, mostly waiting on Slurm: started first, beside the other tests
   SKIP_REGULAR_EXPRESSION "SKIPPED \\[[0-9]+\\] .*no real Slurm")
 
 # The HET analysis chain (diameter, rate, least-squares fits, Bonelli-Brivois synthetic series to 1e-6) and the

@@ -116,8 +116,11 @@ def continue_emptied(ts: dict, summary: dict, T: float) -> dict:
     dt = float(summary.get("dt") or 0.0)
     if not summary.get("emptied") or steps.size < 2 or not dt > 0:
         return ts
+    # Continued from the last row at the last step dt (summary.json dt: an adaptive step's final one),
+    # in time from the last row's time: with an adaptive step, time is not step x dt.
     every = steps[-1] - steps[-2]
-    target = round(T / dt)
+    t_last = float(np.asarray(ts["time"], dtype=float)[-1])
+    target = steps[-1] + round((T - t_last) / dt)
     if not every > 0 or steps[-1] >= target:
         return ts
     extra = np.arange(steps[-1] + every, target + 0.5, every)
@@ -126,7 +129,7 @@ def continue_emptied(ts: dict, summary: dict, T: float) -> dict:
     out = {}
     for k, v in ts.items():
         v = np.asarray(v, dtype=float)
-        fill = (extra if k == "step" else extra * dt if k == "time"
+        fill = (extra if k == "step" else t_last + (extra - steps[-1]) * dt if k == "time"
                 else np.full(extra.size, v[-1] if k in PARTICLE_COLUMNS else np.nan))
         out[k] = np.r_[v, fill]
     return out

@@ -3,6 +3,8 @@ to the levels with their censoring, the fit, the series for the bands, and an en
 import json
 import math
 
+import numpy as np
+
 import pytest
 
 import analyse_run
@@ -86,3 +88,18 @@ def test_emptied_run_reads_as_the_run_to_T(tmp_path):
     assert cut["series"]["fraction"] == full["series"]["fraction"]
     assert cut["max_mach"] == full["max_mach"]  # the flow columns count where they were simulated only
     json.dumps(cut, allow_nan=False)
+
+
+def test_emptied_adaptive_run_continues_in_time():
+    """With an adaptive LB step (run.max_mach) time is not step x dt: the continuation to T starts at the
+    last row's time and goes on at the final step (summary dt), never back in time."""
+    from analysis.rundata import continue_emptied
+    ts = {"step": [0.0, 20.0, 40.0], "time": [0.0, 0.01, 0.015], "removed_mass": [0.0, 0.1, 0.3],
+          "max_mach": [0.0, 0.05, 0.09]}
+    out = continue_emptied(ts, {"emptied": True, "dt": 2.5e-4}, 0.02)
+    t = np.asarray(out["time"])
+    assert np.all(np.diff(t) > 0)
+    assert t[3] == pytest.approx(0.015 + 20 * 2.5e-4)
+    assert t[-1] == pytest.approx(0.02)
+    assert np.all(np.asarray(out["removed_mass"])[3:] == 0.3)
+    assert np.all(np.isnan(np.asarray(out["max_mach"])[3:]))

@@ -20,6 +20,9 @@ set_tests_properties(validation.het.workflow PROPERTIES LABELS validation
 # The campaign on a real one-node Slurm started by the test (Debian's munge, slurmctld, slurmd): the
 # README's command, and a run cancelled, slurmd restarted, Snakemake killed. Without root or the
 # packages pytest skips it with the reason, and ctest reports it skipped (never passed).
+# pytest --basetemp needs its parent: the real-Slurm test starts first (COST), before any other test
+# has made the work folder of a fresh build tree.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME validation.het.slurm
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -s -p no:cacheprovider
           --basetemp=${CMAKE_CURRENT_BINARY_DIR}/work/het-slurm ${CMAKE_CURRENT_SOURCE_DIR}/het/workflow/tests/test_real_slurm.py)

@@ -29,7 +29,6 @@ Checks (SI units; thresholds are the named constants below)
 """
 import json
 import math
-import os
 import subprocess
 import sys
 import time
@@ -39,7 +38,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report  # noqa: E402
+from harness import Case, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -78,12 +77,7 @@ CASE = Case("dem_modes", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def tool_path(lbde: Path) -> Path:
-    """lbde_dem_modes: $LBDE_DEM_MODES, else next to lbde's build tree (verification/)."""
-    env = os.environ.get("LBDE_DEM_MODES")
-    p = Path(env) if env else Path(lbde).resolve().parent.parent / "verification" / "lbde_dem_modes"
-    if not p.is_file():
-        raise FileNotFoundError(f"lbde_dem_modes not found at {p} (build target lbde_dem_modes)")
-    return p
+    return runner.tool_path(lbde, "lbde_dem_modes", "LBDE_DEM_MODES")
 
 
 def run(exe, cmd, **kw):

@@ -40,6 +40,16 @@ def lbde_path(cli_value: str | None) -> Path:
     return path
 
 
+def tool_path(lbde, name: str, env_var: str) -> Path:
+    """A verification tool built beside lbde (build target `name`): $env_var if set, else
+    <build tree>/verification/<name> next to lbde's solver/ folder."""
+    env = os.environ.get(env_var)
+    p = Path(env) if env else Path(lbde).resolve().parent.parent / "verification" / name
+    if not p.is_file():
+        raise FileNotFoundError(f"{name} not found at {p} (build target {name})")
+    return p
+
+
 def read_scene(path) -> dict:
     """The scene file as a dict (cases read their physical parameters from it)."""
     with open(path, "rb") as f:

@@ -53,7 +53,6 @@ Checks (lattice units; thresholds are the named constants below)
 """
 import json
 import math
-import os
 import subprocess
 import sys
 import time
@@ -63,7 +62,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report  # noqa: E402
+from harness import Case, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -120,12 +119,7 @@ CASE = Case("operator", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def tool_path(lbde: Path) -> Path:
-    """lbde_operator: $LBDE_OPERATOR, else next to lbde's build tree (verification/)."""
-    env = os.environ.get("LBDE_OPERATOR")
-    p = Path(env) if env else Path(lbde).resolve().parent.parent / "verification" / "lbde_operator"
-    if not p.is_file():
-        raise FileNotFoundError(f"lbde_operator not found at {p} (build target lbde_operator)")
-    return p
+    return runner.tool_path(lbde, "lbde_operator", "LBDE_OPERATOR")
 
 
 class Tool:

@@ -37,7 +37,6 @@ Not run by the solver here
 """
 import json
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -81,11 +80,7 @@ CASE = Case("rotating_walls", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
 def tool_path(lbde: Path) -> Path:
-    env = os.environ.get("LBDE_ROTATING_REFERENCE")
-    p = Path(env) if env else Path(lbde).resolve().parent.parent / "verification" / "lbde_rotating_reference"
-    if not p.is_file():
-        raise FileNotFoundError(f"lbde_rotating_reference not found at {p} (build target lbde_rotating_reference)")
-    return p
+    return runner.tool_path(lbde, "lbde_rotating_reference", "LBDE_ROTATING_REFERENCE")
 
 
 def reference(exe, cmd, **kw):

@@ -226,12 +226,7 @@ def heatmap(ax, cells, lams, machs, title, value_key=None, label_re=False):
 def predicted_boundary(case, lams):
     """Ma_max(lambda) of the linear stability of the periodic operator about a uniform flow along a
     lattice axis (verification/operator: lbde_operator boundary), for each operator of the maps (OPS)."""
-    import os
-    from pathlib import Path
-    env = os.environ.get("LBDE_OPERATOR")  # else next to lbde's build tree, as the operator case finds it
-    exe = Path(env) if env else Path(case.lbde).resolve().parent.parent / "verification" / "lbde_operator"
-    if not exe.is_file():
-        raise FileNotFoundError(f"lbde_operator not found at {exe} (build target lbde_operator)")
+    exe = runner.tool_path(case.lbde, "lbde_operator", "LBDE_OPERATOR")  # as the operator case finds it
     out = {}
     for model, _ in OPS:
         sets = OP_SETS[model]

@@ -580,12 +580,12 @@ def build(work: Path, cfg: dict):
                ("h2", "Method"),
                ("p", "Each run is one `lbde run --threads 1` of validation/het/scene.toml on the drilled "
                      "packing of its seed (pack.py, run_het.py); the campaign is a Snakemake workflow "
-                     "(validation/het/workflow). The per-run measurements are those of the single-sample "
-                     "report (analysis/pipeline.py: Me/M0, the rate per unit pipe area from a local "
-                     "least-squares slope, the hole diameter from the solid-fraction profile, tau by eq. 10, "
-                     "the least-squares fit of eq. 9). The ensemble statistics and verdicts are in analysis/stats.py "
-                     "and analysis/ensemble.py; the criteria in analysis/findings.py and "
-                     "analysis/ensemble.py, next to the paper's statements."),
+                     "(validation/het/workflow). Each run is measured once (analyse_run.py): the judged measurements "
+                     "in analysis/measure.py (M_s, the measured drop dP_s, the fixed fit window, non-overlapping "
+                     "rate windows, block-bootstrap intervals), the figures' series in analysis/pipeline.py (Me/M0, "
+                     "the hole diameter from the solid-fraction profile). The verdicts are analysis/verdicts.py, "
+                     "fixed before the runs; the earlier bootstrap statistics (analysis/ensemble.py, "
+                     "analysis/findings.py) remain as quantities in result.json legacy_findings and carry no verdict."),
                ("h2", "Figures")]
     blocks += [("fig", f["file"], f["caption"]) for f in figs]
 

@@ -21,10 +21,6 @@ def num(v, spec=".4g", none="–") -> str:
     return format(v, spec)
 
 
-def pm(v, se, spec=".4g") -> str:
-    return f"{num(v, spec)} ± {num(se, '.2g')}"
-
-
 def get(d: dict, *keys, default=None):
     for k in keys:
         if not isinstance(d, dict) or k not in d:

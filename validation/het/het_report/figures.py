@@ -11,7 +11,7 @@ from harness import figures as hfig  # sets the Agg backend before pyplot
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from .common import COLOURS, ONSET_FRACTION, get, label, num, study_groups
+from .common import COLOURS, ONSET_FRACTION, get, label, study_groups
 
 
 def fig_eroded_fraction(runs):
@@ -26,39 +26,6 @@ def fig_eroded_fraction(runs):
     for lv in (0.25, 0.5):
         ax.axhline(lv, color="0.7", lw=0.6, ls="--")
     hfig.label_axes(ax, "time t [s]", "eroded fraction Me / M0 [-]", "Fig. 5 analogue: eroded mass fraction")
-    return fig
-
-
-def fig_rate_time(runs):
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for k, a in enumerate(runs):
-        ok = np.isfinite(a.rate)
-        ax.plot(a.t_rate[ok], a.rate[ok], "-", color=COLOURS[k % 6], lw=1.2,
-                label=f"{label(a)} (W = {num(a.window, '.3g')} s)")
-        sel = a.fit.selected if a.fit.selected.size == a.t_snap.size else np.zeros(a.t_snap.size, bool)
-        ax.plot(a.t_snap[sel], a.rate_snap[sel], "o", color=COLOURS[k % 6], ms=3)
-    hfig.label_axes(ax, "time t [s]", "erosion rate (1/A) dMe/dt [kg m$^{-2}$ s$^{-1}$]",
-                    "Fig. 6 analogue: erosion rate per unit pipe area (dots: points of the fit)")
-    return fig
-
-
-def fig_rate_tau(runs):
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for k, a in enumerate(runs):
-        c = COLOURS[k % 6]
-        ok = np.isfinite(a.rate_snap) & np.isfinite(a.tau) & (a.d_over_h <= law.MAX_D_OVER_H)
-        sel = a.fit.selected if a.fit.selected.size == a.tau.size else np.zeros(a.tau.size, bool)
-        ax.plot(a.tau[ok & ~sel], a.rate_snap[ok & ~sel], "o", color=c, mfc="none", ms=4, alpha=0.6)
-        ax.plot(a.tau[sel], a.rate_snap[sel], "o", color=c, ms=4, label=label(a))
-        if a.fit.ok:
-            tt = np.linspace(a.fit.tau_c, np.max(a.tau[sel]), 50)
-            ax.plot(tt, a.fit.k_d * (tt - a.fit.tau_c), "-", color=c, lw=1.2,
-                    label=f"fit: k_d = {a.fit.k_d:.3g} s/m, tau_c = {a.fit.tau_c:.3g} Pa, "
-                          f"R² = {a.fit.r2:.3f}")
-    hfig.label_axes(ax, "wall shear stress tau = R dP / L [Pa]", "erosion rate [kg m$^{-2}$ s$^{-1}$]",
-                    "Fig. 7 analogue: erosion rate against shear stress, eq. 9 fits\n"
-                    "(filled: increasing part used in the fit; open: other points, D/H <= 0.75)",
-                    title_size=9, legend_size=7)
     return fig
 
 

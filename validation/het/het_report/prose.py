@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from analysis import erosion, findings
+from analysis import erosion, verdicts
 from analysis.bonds import NEAR_HOLE, bond_mechanism
 
 from .common import ONSET_FRACTION, force_ratio, get, label, last, num, run_damping, study_groups
@@ -95,7 +95,7 @@ def damping_text(extra: list) -> list:
 
 
 def diagnosis(runs, found) -> list:
-    """Plain statements for what did not come out."""
+    """Plain statements for what did not come out (runs: pipeline analyses; found: verdicts.judge)."""
     out = []
     none = [a for a in runs if not (a.final_fraction > 0)]
     if none:
@@ -115,7 +115,7 @@ def diagnosis(runs, found) -> list:
                    ": the mean fluid load exceeds a bond's strength, yet no grain left the sample")
                 + ". The findings that need erosion cannot be checked on this run.")
     for a in runs:
-        if 0 < a.final_fraction < findings.FINAL_MIN:
+        if 0 < a.final_fraction < verdicts.SUCCESS_FRACTION:
             n_rm, broken = last(a.run.timeseries, "removed_count"), last(a.run.timeseries, "bonds_broken")
             created = get(a.run.summary, "dem", "bonds_created")
             out.append(
@@ -127,11 +127,11 @@ def diagnosis(runs, found) -> list:
                 f"{force_ratio(a.run.meta):.3g}.")
     for a in runs:
         end = a.end_rate_ratio
-        if a.final_fraction > 0 and math.isfinite(end) and end > findings.LEVEL_OFF_MAX:
+        if 0 < a.final_fraction < verdicts.SUCCESS_FRACTION and math.isfinite(end) and end > 0:
             out.append(
                 f"The run {a.run.name} ({label(a)}) was still eroding when it ended at {a.t[-1]:.3g} s: "
                 f"the rate at the end is {end:.2f} of its peak and Me/M0 = {a.final_fraction:.3g}, so the "
-                "simulated time is too short to see the eroded fraction level off"
+                "simulated time is too short to see whether erosion is limited"
                 + (" or to reach Me/M0 = 0.5" if a.times_to[0.5] is None else "") + ".")
     for a in runs:
         m = bond_mechanism(a)
@@ -158,9 +158,9 @@ def diagnosis(runs, found) -> list:
                       "per metre of depth, applied at once) is of that order" if run_damping(a.run) == 0 else "")
                    + " (the damping study below compares the sample with and without damping)."
                    if m["break_elongation_m"] else ""))
-    for fd in found:
-        if not fd.reproduced:
-            out.append(f"Finding ({fd.key}) is NOT reproduced: {fd.details}.")
+    for v in found:
+        if v.verdict == verdicts.NOT_REPRODUCED:
+            out.append(f"Finding ({v.key}) is NOT reproduced (n = {v.n}, {v.test}): {v.statistic}.")
     return out
 
 
@@ -169,7 +169,7 @@ def method_notes(runs) -> list:
     return [
         "Eroded mass Me(t): the column removed_mass of timeseries.csv (cumulative mass of the disks "
         "taken out by the outlet sink, mass convention m = rho_s pi r^2 t); M0 from het_meta.json.",
-        f"Erosion rate per unit pipe area: rate = (1/A) dMe/dt with A = 2 L t (both walls of the 2D "
+        f"Erosion rate per unit pipe area of the figures of the rate in time: rate = (1/A) dMe/dt with A = 2 L t (both walls of the 2D "
         f"slot over the sample length; A = {a.area:.4g} m^2, constant as the slot widens). dMe/dt is the "
         "slope of the least-squares line (ordinary least squares, numpy) through the samples of Me in a centred "
         "window of width W, evaluated only where the whole window lies in the record; W is 1/20 of the "
@@ -184,11 +184,8 @@ def method_notes(runs) -> list:
         "packing fraction at the grains' surface, so D is the gap between the hole's walls. For "
         "comparison the figure also shows D_mass = d_h + Me / (rho_d L t), the diameter if both walls "
         "receded evenly.",
-        "Shear stress: tau = (D/2) dP / L (paper eq. 10), used while D/H <= 0.75 as in the paper.",
-        "Fit of eq. 9: the rate at the snapshot times against tau, using only the first increasing part "
-        "of the rate (samples up to the rate peak, D/H <= 0.75, rate > 0), then iterated to keep only "
-        "tau > tau_c; ordinary least squares (numpy) gives rate = c0 + c1 tau, k_d = c1, tau_c = -c0/c1, standard "
-        "errors from the covariance of the fit (scaled by the residual variance), propagated to tau_c to first "
-        "order. The chain is tested on the analytic 2D HET solution of Bonelli & Brivois (2008), where it "
-        "recovers k_d and tau_c to 1e-6 (analysis/tests).",
+        "The figures of Me/M0 and of the hole diameter use these measures. What the verdicts judge (the rate "
+        "from the sample's own loss M_s on non-overlapping windows, tau = R dP_s / L with the measured drop dP_s, "
+        "the fixed fit window and the block-bootstrap intervals) is analysis/measure.py, the same code the "
+        "campaign runs (analyse_run.py), stated in full above under 'The measurements they judge'.",
     ]

@@ -1,12 +1,11 @@
 """Tables of the HET report: parameters, erosion-law fits, performance, study runs, result.json variants."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from analysis import erosion, rundata
 
-from .common import de_steps_per_s, force_ratio, get, label, last, num, pm, run_damping
+from .common import de_steps_per_s, force_ratio, get, label, last, num, run_damping
 
 
 def extra_row(run_dir: Path) -> dict:
@@ -108,38 +107,3 @@ def performance_rows(runs) -> list:
                      str(s.get("dem_steps", "–")), num(de_steps_per_s(s)), num(s.get("dem_disk_steps_per_s")),
                      step_shares(s)])
     return rows
-
-
-def fit_rows(runs) -> list:
-    rows = []
-    for a in runs:
-        f = a.fit
-        rows.append([label(a), pm(f.k_d, f.se_k_d) if f.ok else "–",
-                     num(-math.log10(f.k_d), ".2f") if f.ok and f.k_d > 0 else "–",
-                     pm(f.tau_c, f.se_tau_c) if f.ok else "–", num(f.r2, ".3f") if f.ok else "–",
-                     str(f.n) if f.ok else f"– ({f.reason})", num(a.times_to[0.25]), num(a.times_to[0.5]),
-                     num(a.final_fraction, ".3f"), num(a.peak_rate, ".3g"), num(a.window, ".3g")])
-    return rows
-
-
-def result_variants(runs, extra) -> list:
-    rows = []
-    for a in runs:
-        s, f = a.run.summary, a.fit
-        rows.append({"N": int(f.n), "error": float(f.se_k_d / f.k_d) if f.ok and f.k_d else float("nan"),
-                     "observed_order": None, "steps": int(s.get("steps", 0)),
-                     "wall_time_s": float(s.get("wall_time_s", 0.0)), "mlups": float(s.get("mlups", 0.0)),
-                     "cohesion_over_d": a.cohesion, "dP": a.dP, "k_d": f.k_d, "se_k_d": f.se_k_d,
-                     "tau_c": f.tau_c, "se_tau_c": f.se_tau_c, "r2": f.r2, "fit_ok": f.ok,
-                     "fit_reason": f.reason, "t_025": a.times_to[0.25], "t_050": a.times_to[0.5],
-                     "final_fraction": a.final_fraction, "peak_rate": a.peak_rate,
-                     "end_rate_ratio": a.end_rate_ratio, "window_s": a.window, "phi_intact": a.phi_intact,
-                     "steps_per_s": s.get("steps_per_s"), "dem_steps": s.get("dem_steps"),
-                     "dem_steps_per_s": de_steps_per_s(s), "run": a.run.name})
-    out = [{"name": "erosion law per cohesion (N = points in the eq. 9 fit, error = se(k_d)/k_d)",
-            "rows": rows}]
-    if extra:
-        out.append({"name": "extra runs (N = removed grains)",
-                    "rows": [{"N": int(e["removed grains"] or 0), "error": float("nan"), "observed_order": None,
-                              "steps": 0, "wall_time_s": 0.0, "mlups": 0.0, **{k: v for k, v in e.items() if not k.startswith("_")}} for e in extra]})
-    return out

@@ -168,7 +168,7 @@ def make_fake_run(out, cohesion: float = 0.25, k_d: float = 200.0, tau_c: float 
                          "collision": {"model": "bgk", "lambda": 1.1},
                          "fluid": {"nu": 1e-6, "rho0": 1000.0}}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    meta = {"cohesion_over_d": cohesion, "dP": dP, "L": L, "x_in": g["x_in"], "x_out": g["x_out"],
+    meta = {"cohesion_over_d": cohesion, "dP": dP, "T": steps_end * DT_LB, "seed": seed, "L": L, "x_in": g["x_in"], "x_out": g["x_out"],
             "H": H, "d_h": d_h, "M0": m0, "rho_s": RHO_S, "thickness": thickness, "radius_factor": 0.8,
             "h": 5e-5, "synthetic": {"k_d": k_d, "tau_c": tau_c, "rho_d": rho_d},
             "packing": {"seed": 7, "n": int(len(x)), "packing_fraction": 0.8, "coordination_number": 3.5,

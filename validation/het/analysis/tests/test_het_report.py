@@ -9,7 +9,7 @@ import pytest
 
 import report as het_report
 
-from fake_run import PAPER_COHESIONS, make_fake_run, make_fake_set
+from fake_run import FAKE_TAU_C, PAPER_COHESIONS, make_fake_run, make_fake_set
 
 REPORT = Path(het_report.__file__).resolve()
 SCHEMA = {"case", "title", "kind", "reference", "parameters", "variants", "thresholds", "verdict",
@@ -42,22 +42,26 @@ def test_good_set_passes_and_writes_the_schema(good_report):
     rc, folder = good_report
     assert rc == 0
     data = json.loads((folder / "result.json").read_text())
-    assert set(data) == SCHEMA
+    assert set(data) == SCHEMA | {"findings", "tally"}
     assert data["kind"] == "validation" and data["case"] == "het" and data["mode"] == "full"
-    assert data["verdict"] == "pass"
-    assert [t["name"][:3] for t in data["thresholds"]] == ["(a)", "(b)", "(c)", "(d)", "(e)"]
+    assert data["verdict"] == "pass"  # the pipeline worked; the findings never gate
+    assert [t["name"][:8] for t in data["thresholds"]] == ["pipeline", "pipeline"]
     assert all(set(t) == {"name", "value", "limit", "pass"} and t["pass"] for t in data["thresholds"])
+    # the campaign's eight findings; one sample per cohesion decides none of them (known answer)
+    assert [f["key"] for f in data["findings"]] == ["a", "a2", "b", "c", "d", "e", "e'", "f"]
+    assert all(f["verdict"] == "undecided" and f["n"] == 1 for f in data["findings"])
+    assert data["tally"] == {"reproduced": 0, "not reproduced": 0, "undecided": 8}
     rows = data["variants"][0]["rows"]
     assert [r["cohesion_over_d"] for r in rows] == list(PAPER_COHESIONS)
     for r in rows:
-        for key, typ in (("N", int), ("error", float), ("steps", int), ("wall_time_s", float),
-                         ("mlups", float)):
+        for key, typ in (("N", int), ("steps", int), ("wall_time_s", float), ("mlups", float)):
             assert isinstance(r[key], typ)
-        assert r["k_d"] == pytest.approx(200.0, rel=0.15) and r["fit_ok"]
-        assert r["dem_steps_per_s"] == pytest.approx(r["dem_steps"] / r["wall_time_s"])
+        assert r["error"] is None  # no error column for a validation run (NaN, written as null)
+        # the judged line fit (measured dP_s, non-overlapping windows) recovers the synthetic law
+        assert r["k_d"] == pytest.approx(200.0, rel=0.15) and r["N"] >= 3
+        assert r["class_a"] == "success" and r["fraction_T"] >= 0.9
     names = {f["file"] for f in data["figures"]}
-    assert {"fig4_snapshots.png", "fig5_eroded_fraction.png", "fig6_rate_time.png",
-            "fig7_rate_tau.png"} <= names
+    assert {"fig4_snapshots.png", "fig5_eroded_fraction.png", "rate_tau_windows.png", "bonelli_D.png"} <= names
     for n in names:
         assert (folder / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -66,9 +70,11 @@ def test_good_report_text(good_report):
     _, folder = good_report
     md = (folder / "report.md").read_text()
     assert "**Verdict: PASS**" in md and "NOT REPRODUCED" not in md
-    assert md.count("| REPRODUCED |") == 5
-    assert "Wan & Fell" in md and "1e-06 to 0.1" in md
-    assert "k_d ± se [s/m]" in md and "tau_c ± se [Pa]" in md
+    assert "Findings: 0 reproduced, 0 not reproduced, 8 undecided of 8" in md
+    assert md.count("| UNDECIDED |") == 8
+    assert "cannot decide a test over samples" in md
+    assert "The criteria, fixed before the runs" in md and "The measurements they judge" in md
+    assert "Wan & Fell" in md and "1e-06 to 0.1" in md and "fitted k_d (eq. 9, measured dP_s)" in md
     assert "DE steps/s" in md and "LB steps/s" in md
     assert "| packing fraction of the sample before drilling (pack.py) | 0.8 |" in md
     assert "| coordination number before drilling (contacts per disk) | 3.5 |" in md
@@ -77,15 +83,32 @@ def test_good_report_text(good_report):
     assert "http://" not in page and "https://" not in page and "<link" not in page and "<script" not in page
 
 
+def test_seeds_are_paired_and_decide(tmp_path):
+    """Five samples (seeds) x three cohesions, each cohesion later than the one below in every seed:
+    the report pairs the runs by seed, and the sign test of (b) decides (5 of 5: p = 0.031)."""
+    runs = []
+    for seed in range(5):
+        runs += [make_fake_run(tmp_path / f"s{seed}" / f"C{c:g}", cohesion=c, tau_c=FAKE_TAU_C[c], seed=seed,
+                               k_d=200.0 * (1 + 0.02 * seed), fields=False) for c in PAPER_COHESIONS]
+    rc = het_report.main(["--runs", *map(str, runs), "--reports", str(tmp_path / "r"), "--mode", "reduced"])
+    assert rc == 0
+    data = json.loads((tmp_path / "r" / "validation" / "het" / "result.json").read_text())
+    f = {x["key"]: x for x in data["findings"]}
+    assert f["b"]["n"] == 5 and f["b"]["verdict"] == "reproduced"
+    assert len(data["variants"][0]["rows"]) == 15
+
+
 def test_failing_set_still_writes_the_report_and_says_why(failing_report):
     proc, folder = failing_report
     assert proc.returncode == 0, proc.stderr
-    assert "verdict FAIL" in proc.stdout
+    assert "verdict PASS" in proc.stdout  # nothing erodes: a finding, not a pipeline failure
     data = json.loads((folder / "result.json").read_text())
-    assert data["verdict"] == "fail" and not any(t["pass"] for t in data["thresholds"])
+    assert data["verdict"] == "pass" and all(t["pass"] for t in data["thresholds"])
     assert data["mode"] == "reduced"
+    f = {x["key"]: x for x in data["findings"]}
+    assert f["a"]["verdict"] != "reproduced"
     md = (folder / "report.md").read_text()
-    assert "Nothing was eroded" in md and md.count("NOT REPRODUCED") >= 5
+    assert "Nothing was eroded" in md
     assert "bond strength" in md
     assert "erosion (final Me/M0 >= 0.01) starts between dP = 0.3 Pa" in md
     assert (folder / "extra_runs.png").is_file() and (folder / "fig4_snapshots.png").is_file()
@@ -102,14 +125,14 @@ def test_real_errors_exit_non_zero(tmp_path, capsys):
 
 
 def test_diagnosis_of_a_run_that_barely_erodes(tmp_path):
-    from analysis import findings, rundata
+    from analysis import rundata, verdicts
     from analysis.pipeline import analyse_run
+    import analyse_run as ar
     p = make_fake_run(tmp_path / "slow", tau_c=0.0095, t_end=1.0, fields=False)  # R_c just below R0
     a = analyse_run(rundata.load_run(p))
-    assert 0.0 < a.final_fraction < findings.FINAL_MIN
-    text = " ".join(het_report.diagnosis([a], findings.evaluate([a])))
+    assert 0.0 < a.final_fraction < verdicts.SUCCESS_FRACTION
+    text = " ".join(het_report.diagnosis([a], verdicts.judge([ar.analyse(p)])))
     assert "Only a small part of the sample eroded" in text and "grains" in text
-    assert "Finding (a) is NOT reproduced" in text
 
 
 def test_damping_study_is_compared_run_by_run(tmp_path):

@@ -67,6 +67,7 @@ def analyse(run_dir: Path) -> dict:
            "dP": float(meta["dP"]), "T": float(meta["T"]), "variant": meta.get("variant", "base"),
            "status": status, "h": _num(meta.get("h")), "resumed": meta.get("resumed", False),
            "wall_time_s": _num(summary.get("wall_time_s")), "steps": summary.get("steps"),
+           "dem_steps": summary.get("dem_steps"),
            "local_damping": _num(meta.get("local_damping")), "radius_factor": _num(meta.get("radius_factor"))}
     sc = summary.get("scene") or {}
     dem, cpl = sc.get("dem") or {}, sc.get("coupling") or {}

@@ -288,6 +288,31 @@ def grid_compare(base, fine, runs, boot) -> dict:
             "fraction": stats.describe(d_fr, *r)}
 
 
+def cost_compare(base, other, runs) -> dict:
+    """The cost of one level against another over the pairs (seed, cohesion) both ran: sums of run wall
+    time (one thread per run: core-seconds), of LB steps and of DE steps, and their ratios other / base."""
+    rb = {(runs[t]["seed"], runs[t]["C"]): runs[t] for t in base["tags"]}
+    ro = {(runs[t]["seed"], runs[t]["C"]): runs[t] for t in other["tags"]}
+    keys = sorted(set(rb) & set(ro))
+
+    def total(rs, key):
+        v = [r.get(key) for r in rs]
+        return float(sum(v)) if v and all(x is not None for x in v) else float("nan")
+
+    out = {"pairs": len(keys)}
+    for key, name in (("wall_time_s", "wall"), ("steps", "lb_steps"), ("dem_steps", "de_steps")):
+        b, o = total([rb[k] for k in keys], key), total([ro[k] for k in keys], key)
+        out[name] = (b, o, o / b if b > 0 else float("nan"))
+    return out
+
+
+def cost_text(c: dict, base_label: str, other_label: str) -> str:
+    w, lb, de = c["wall"], c["lb_steps"], c["de_steps"]
+    return (f"cost of {other_label} against {base_label} over the {c['pairs']} paired runs: run wall time "
+            f"{_f(w[1], '.4g')} s against {_f(w[0], '.4g')} s (one thread per run: core-seconds), ratio {_f(w[2])}; "
+            f"LB steps ratio {_f(lb[2])}, DE steps ratio {_f(de[2])}")
+
+
 def grid_section(g, runs, boot) -> tuple[list, list, dict]:
     """Each finer level against the default one (grid_compare), and the Mach numbers reached."""
     levels = g["levels"]
@@ -456,7 +481,8 @@ def build(work: Path, cfg: dict):
                 continue
             out = grid_compare(base, other, runs, boot)
             num += (f" Mach study ({name}), {other['label']} against {base['label']}: relative change of t(0.25) "
-                    f"{_ci(out['t25'])}, of k_d {_ci(out['k_d'])}, mean |D - D_default| / H {_ci(out['D'])}.")
+                    f"{_ci(out['t25'])}, of k_d {_ci(out['k_d'])}, mean |D - D_default| / H {_ci(out['D'])}; "
+                    + cost_text(cost_compare(other, base, runs), other["label"], base["label"]) + ".")
     if not mach_studies:
         num += (" Mach study (issue 'Mach-bounded runs': the runs at another bound run.max_mach): in the full "
                 "mode only (ci/report --full); not in this mode's configuration.")

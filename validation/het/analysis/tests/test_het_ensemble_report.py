@@ -1,6 +1,7 @@
 """The ensemble report on a small campaign of synthetic runs (fake_run, analysed by analyse_run.py):
 result.json holds the eight verdicts with their tally, the first screen gives it, and the case's
 verdict is the pipeline's (pass), not the findings' (undecided at two seeds)."""
+import math
 import json
 
 import pytest
@@ -40,3 +41,19 @@ def test_report_carries_the_verdicts_and_passes_on_the_pipeline(campaign_dir, tm
     assert {"pressure_share.png", "rate_tau_windows.png", "bonelli_D.png"} <= set(pngs)
     d = [f for f in result["findings"] if f["key"] == "b"][0]
     assert d["verdict"] == "undecided" and "cannot reach" in d["smallest_effect"]  # 2 seeds decide nothing
+
+
+def test_cost_of_a_level_is_summed_over_the_pairs_both_ran():
+    """cost_compare: sums over the (seed, cohesion) pairs present in both levels only, ratios other / base."""
+    import ensemble_report as er
+    runs = {"b1": {"seed": 1, "C": 0.25, "wall_time_s": 10.0, "steps": 100, "dem_steps": 1000},
+            "b2": {"seed": 2, "C": 0.25, "wall_time_s": 20.0, "steps": 200, "dem_steps": 2000},
+            "b3": {"seed": 3, "C": 0.25, "wall_time_s": 99.0, "steps": 999, "dem_steps": 9999},  # unpaired
+            "o1": {"seed": 1, "C": 0.25, "wall_time_s": 15.0, "steps": 300, "dem_steps": 1000},
+            "o2": {"seed": 2, "C": 0.25, "wall_time_s": 30.0, "steps": 600, "dem_steps": 2000}}
+    c = er.cost_compare({"tags": ["b1", "b2", "b3"]}, {"tags": ["o1", "o2"]}, runs)
+    assert c["pairs"] == 2
+    assert c["wall"] == (30.0, 45.0, 1.5) and c["lb_steps"][2] == 3.0 and c["de_steps"][2] == 1.0
+    runs["o2"]["dem_steps"] = None  # an unknown count makes the sum unknown, not smaller
+    assert math.isnan(er.cost_compare({"tags": ["b1", "b2"]}, {"tags": ["o1", "o2"]}, runs)["de_steps"][2])
+    assert "ratio 1.5" in er.cost_text(c, "base", "other")

@@ -22,6 +22,10 @@ Checks (SI units; thresholds are the named constants below)
         the table), and against the step at which a run of the engine actually grows (bisection on
         dt / dt_exact in [0.9, 1.1], 22 halvings; growth: the displacement of the last eighth of a
         4000-step run over the first above 100): within BLOWUP_LIMIT of dt_exact.
+    (d) The HET's own bonded packing: the drilled sample of validation/het (pack.py, run_het.py) for
+        HET_SEEDS, bonded as validation/het/scene.toml bonds it (dem.bond_tolerance, stress-free, bonded
+        to the walls y = 0 and H), through the same (b) checks; the step the scene allows (dem.safety x
+        dt_crit) against the exact one is in the table and the figure.
     (c) Leapfrog dispersion: a bonded pair oscillating along its axis, stepped by the engine at
         dt = f x 2 / omega; its discrete frequency from the exact three-term recurrence of the
         positions, s_{n+1} + s_{n-1} = 2 cos(omega_d dt) s_n (least squares), against
@@ -63,6 +67,12 @@ PACKINGS["full"] = PACKINGS["gate"] + [
     ("hex4", "hexagonal patch, 61 disks", {"packing": "hex", "n": 4}),
     ("poly6", "polydisperse hexagonal patch, 127 disks", {"packing": "poly", "n": 6})]
 FRACTIONS = [0.05, 0.3, 0.6, 0.9, 0.99]
+# (d) the HET's own bonded packing: the drilled sample of validation/het (pack.py, run_het.py) for these
+# seeds, bonded as validation/het/scene.toml bonds it (touching pairs within dem.bond_tolerance, stress-free,
+# and to the walls y = 0, H: dem.bond_walls = true)
+HET_SEEDS = {"gate": [2011], "full": [2011, 2012, 2013]}
+HET_BOX = (0.03, 0.01)       # l, H [m] (validation/het/workflow/config: geometry)
+HET_SCENE = HERE.parents[1] / "validation" / "het" / "scene.toml"
 
 BASELINE = bl.Policy(path=HERE / "baseline.json", rows=False,
                      why="Thresholds only: every figure is checked against its reference.")
@@ -108,6 +118,50 @@ def analytic(key, d):
     return None
 
 
+def het_scene_dem() -> dict:
+    """The [dem] keys of the HET scene that set its bonded packing's stiffness and bonds."""
+    import tomllib
+    d = tomllib.loads(HET_SCENE.read_text())["dem"]
+    if not (d.get("bond_at_start") and d.get("bond_walls") and d.get("bond_gap") == "stress_free"):
+        raise RuntimeError(f"{HET_SCENE}: the (d) check assumes bond_at_start, bond_walls and bond_gap = stress_free")
+    return d
+
+
+def het_packings(case, exe, thr) -> list:
+    """(d): each seed's drilled HET sample through the tool (modes, engine estimates, bisection)."""
+    sys.path.insert(0, str(HET_SCENE.parent))
+    import run_het  # noqa: E402  (validation/het: the sample the HET campaign runs)
+    dem = het_scene_dem()
+    rows = []
+    for seed in HET_SEEDS[case.mode]:
+        sample = run_het.prepare_sample(case.lbde, case.work / f"het_s{seed}", *HET_BOX, seed=seed)
+        d = run(exe, "modes", packing="csv", csv=case.work / f"het_s{seed}" / "particles.csv",
+                walls=[0.0, HET_BOX[1]], tolerance=dem["bond_tolerance"], density=dem["density"],
+                kn_over_d=dem["kn_over_d"], ks_over_kn=dem["ks_over_kn"])
+        w = np.array(d["omega"])
+        label = f"HET sample, seed {seed}, {d['disks']} disks"
+        blow = d["blowup_dt"] / d["dt_exact"] - 1 if d["blowup_found"] else float("nan")
+        thr.append(th.at_most(f"(d) {label}: |dt at which the engine's run grows / (2/omega_max) - 1|", abs(blow),
+                              BLOWUP_LIMIT))
+        thr.append(th.at_most(f"(d) {label}: engine dt_crit / exact 2/omega_max (conservative)",
+                              d["engine_dt_crit"] / d["dt_exact"], 1 + CONSERVATIVE_SLACK))
+        thr.append(th.at_most(f"(d) {label}: engine dt with the present bonds / exact (conservative)",
+                              d["engine_dt_current_contacts"] / d["dt_exact"], 1 + CONSERVATIVE_SLACK))
+        zero = int(np.count_nonzero(w < 1e-6 * d["omega_max"]))
+        rows.append(report.make_row(d["disks"], abs(blow), None, None, packing=label, bonds=d["bonds"],
+                                    wall_bonds=d["wall_bonds"], zero_modes=zero, omega_max=d["omega_max"],
+                                    dt_exact=d["dt_exact"], engine_dt_crit=d["engine_dt_crit"],
+                                    crit_over_exact=d["engine_dt_crit"] / d["dt_exact"],
+                                    current_over_exact=d["engine_dt_current_contacts"] / d["dt_exact"],
+                                    # the scene's own dem.safety if it sets one, else the engine's default (the key's)
+                                    allowed_over_exact=(float(dem["safety"]) * d["engine_dt_crit"] if "safety" in dem
+                                                        else d["engine_dt_allowed"]) / d["dt_exact"],
+                                    blowup_over_exact=d["blowup_dt"] / d["dt_exact"], spectrum_err=None,
+                                    packing_fraction=sample["packing"].get("packing_fraction"),
+                                    wall_time_tool_s=d["wall_s"]))
+    return rows
+
+
 def body(case):
     exe = tool_path(case.lbde)
     thr, variants = [], []
@@ -134,6 +188,11 @@ def body(case):
                                     current_over_exact=d["engine_dt_current_contacts"] / d["dt_exact"],
                                     blowup_over_exact=d["blowup_dt"] / d["dt_exact"],
                                     spectrum_err=spec_err, wall_time_tool_s=d["wall_s"]))
+    het_rows = het_packings(case, exe, thr)
+    if het_rows:
+        variants.append({"name": "(d) the HET's drilled sample, bonded as validation/het/scene.toml (N: disks; error: "
+                                 "|dt_blowup / dt_exact - 1|)", "rows": het_rows})
+    rows_all = rows + het_rows
     variants.append({"name": "(a, b) bonded packings, kn/d = 150e6 N/m^2, r = 1 mm, rho = 2650 kg/m^3 "
                              "(N: disks; error: |dt_blowup / dt_exact - 1|)", "rows": rows})
     lf = run(exe, "leapfrog", fractions=FRACTIONS)
@@ -155,13 +214,16 @@ def body(case):
     case.add_figure("spectra.png", fig, "(a) Sorted normal-mode frequencies of each bonded packing, scaled by its "
                     "highest one (which sets the exact critical step 2/omega_max).")
     fig, ax = figures._new("(b) The engine's critical-step estimates against the exact 2/omega_max")
-    xs = np.arange(len(rows))
-    ax.bar(xs - 0.2, [r["crit_over_exact"] for r in rows], 0.4, label="dt_crit (any packing of these disks)")
-    ax.bar(xs + 0.2, [r["current_over_exact"] for r in rows], 0.4, label="dt with the present bonds")
-    ax.plot(xs, [r["blowup_over_exact"] for r in rows], "k^", label="run grows (bisection)")
+    xs = np.arange(len(rows_all))
+    ax.bar(xs - 0.2, [r["crit_over_exact"] for r in rows_all], 0.4, label="dt_crit (any packing of these disks)")
+    ax.bar(xs + 0.2, [r["current_over_exact"] for r in rows_all], 0.4, label="dt with the present bonds")
+    ax.plot(xs, [r["blowup_over_exact"] for r in rows_all], "k^", label="run grows (bisection)")
+    allowed = [r.get("allowed_over_exact") for r in rows_all]
+    if any(a is not None for a in allowed):
+        ax.plot(xs, [np.nan if a is None else a for a in allowed], "rs", mfc="none", label="HET: the step allowed (safety x dt_crit)")
     ax.axhline(1.0, color="0.3", lw=0.8)
     ax.set_xticks(xs)
-    ax.set_xticklabels([r["packing"].split(",")[0][:18] for r in rows], rotation=30, ha="right", fontsize=7)
+    ax.set_xticklabels([r["packing"].split(",")[0][:18] for r in rows_all], rotation=30, ha="right", fontsize=7)
     figures.label_axes(ax, "packing", "dt / (2 / omega_max) [-]", ax.get_title())
     case.add_figure("critical_step.png", fig, "(b) The engine's estimates of the critical step as fractions of the "
                     "exact one (below 1: conservative), and the step at which the engine's own run starts to grow.")
@@ -175,8 +237,8 @@ def body(case):
     case.add_figure("leapfrog.png", fig, "(c) Discrete angular frequency of the engine's velocity Verlet on a bonded "
                     "pair against sin(omega_d dt/2) = omega dt/2; dt up to 0.99 of the critical step.")
     fig = figures.work_precision_figure(
-        [{"label": "Eigen generalized eigensolver + bisection, per packing", "wall": [r["wall_time_tool_s"] for r in rows],
-          "error": [max(r["error"], 1e-12) for r in rows]}],
+        [{"label": "Eigen generalized eigensolver + bisection, per packing", "wall": [r["wall_time_tool_s"] for r in rows_all],
+          "error": [max(r["error"], 1e-12) for r in rows_all]}],
         ylabel="|dt_blowup / dt_exact - 1| [-]")
     case.add_figure("work_precision.png", fig, "Work-precision: the tool's wall time per packing (modes and the "
                     "bisection of 22 engine runs of 4000 steps) against the agreement of run and prediction.")
@@ -187,8 +249,11 @@ def body(case):
         "The engine's dt_crit bounds any packing of the present disks (each with its most possible neighbours, a "
         "Gershgorin bound): it is 0.41 to 0.77 of the exact step here. With the present bonds the bound is exact for "
         "a single bond (the pair: ratio 1) and 0.77 to 0.98 of the exact step otherwise.",
-        "Not covered: the HET's own bonded packing (the tool builds its packings itself), damping (dashpots, local "
-        "damping: the engine's damped factor is not checked here).",
+        "(d) The HET's own drilled sample (validation/het pack.py and run_het.py, the scene's bonding): its zero "
+        "modes are the disks and clusters left without a bond path to a wall (rattlers) and the rolling mode of a "
+        "disk held by one bond; the highest mode sets the exact critical step, against which the scene's allowed "
+        "DE step (dem.safety x dt_crit) is stated.",
+        "Not covered: damping (dashpots, local damping: the engine's damped factor is not checked here).",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 

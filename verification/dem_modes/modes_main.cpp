@@ -1,5 +1,8 @@
 // lbde_dem_modes: normal modes of bonded disk packings (Eigen) against the DE engine.
 //   lbde_dem_modes modes    --packing pair|chain|triangle|hex|poly [--n N] [--ks-over-kn K] [--steps S]
+//   lbde_dem_modes modes    --packing csv --csv FILE [--walls Y0,Y1] [--tolerance T] [--density RHO]
+//                           [--kn-over-d KN]   (a saved packing, e.g. the HET's drilled sample: disks
+//                           x,y,radius; walls y = Y0 (bottom) and y = Y1 (top), disks bonded to them)
 //   lbde_dem_modes leapfrog [--fractions 0.1,0.5,...] [--steps S]
 // modes: K phi = omega^2 M phi of the linearised contact law (stiffness.hpp); the exact critical step
 // of the engine's velocity Verlet, 2 / omega_max, against dem::Engine::critical_time_step() and
@@ -7,6 +10,7 @@
 // leapfrog: a bonded pair oscillating along its axis, stepped by the engine; its discrete frequency
 // against sin(omega_d dt / 2) = omega dt / 2. One JSON object on stdout, SI units.
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -38,9 +42,9 @@ struct Opts {
 
 constexpr double kR = 1e-3, kRho = 2650.0;  // disk radius [m] and density [kg/m^3]
 
-dem::MaterialParams material(double ks_over_kn) {
+dem::MaterialParams material(double ks_over_kn, double kn_over_d = 150e6) {
   dem::MaterialParams m;
-  m.kn_over_d = 150e6;        // paper 2.4
+  m.kn_over_d = kn_over_d;    // paper 2.4: 150e6 N/m^2
   m.ks_over_kn = ks_over_kn;  // paper 2.4: 0.4
   m.friction_deg = 20.0;
   m.cn_over_d = -1e12;        // bonds far stronger than any load here: the law stays linear
@@ -74,28 +78,82 @@ void layout(const std::string& kind, int n, std::vector<double>& x, std::vector<
   }
 }
 
-std::unique_ptr<dem::Engine> build(const std::string& kind, int n, double ks_over_kn) {
-  auto e = std::make_unique<dem::Engine>(material(ks_over_kn));
+// A packing to analyse: a generated layout (kind, n) or a saved one (kind "csv": disks from a file,
+// optional bottom and top walls y = walls[0], walls[1] to which the touching disks are bonded).
+struct Packing {
+  std::string kind = "pair";
+  int n = 2;
+  double ks_over_kn = 0.4, kn_over_d = 150e6, density = kRho;
+  std::string csv;
+  std::vector<double> walls;
+  double tolerance = 0.45 * kR;  // bond gap tolerance [m]
+};
+
+Packing packing(const Opts& o) {
+  Packing p;
+  p.kind = o.str("packing", "pair");
+  p.n = int(o.num("n", p.kind == "chain" ? 8 : 2));
+  p.ks_over_kn = o.num("ks-over-kn", 0.4);
+  p.kn_over_d = o.num("kn-over-d", 150e6);
+  p.density = o.num("density", kRho);
+  p.csv = o.str("csv", "");
+  p.walls = o.list("walls", {});
+  p.tolerance = o.num("tolerance", p.kind == "csv" ? 0.0 : 0.45 * kR);
+  if (p.kind == "csv" && p.csv.empty()) throw std::invalid_argument("--packing csv needs --csv FILE");
+  if (!p.walls.empty() && p.walls.size() != 2) throw std::invalid_argument("--walls: two values Y0,Y1");
+  return p;
+}
+
+void read_csv(const std::string& path, std::vector<double>& x, std::vector<double>& y, std::vector<double>& r) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--csv " + path + ": cannot be read");
+  std::string line;
+  std::getline(in, line);  // header x,y,radius
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream s(line);
+    std::string a, b, c;
+    std::getline(s, a, ','); std::getline(s, b, ','); std::getline(s, c, ',');
+    x.push_back(std::stod(a)); y.push_back(std::stod(b)); r.push_back(std::stod(c));
+  }
+  if (x.empty()) throw std::invalid_argument("--csv " + path + ": no disks");
+}
+
+std::unique_ptr<dem::Engine> build(const Packing& p) {
+  auto e = std::make_unique<dem::Engine>(material(p.ks_over_kn, p.kn_over_d));
   std::vector<double> x, y, r;
-  layout(kind, n, x, y, r);
-  for (std::size_t i = 0; i < x.size(); ++i) e->add_disk(x[i], y[i], r[i], kRho);
+  if (p.kind == "csv") read_csv(p.csv, x, y, r);
+  else layout(p.kind, p.n, x, y, r);
+  for (std::size_t i = 0; i < x.size(); ++i) e->add_disk(x[i], y[i], r[i], p.density);
+  if (!p.walls.empty()) {
+    e->add_wall(dem::Wall::bottom(p.walls[0]));
+    e->add_wall(dem::Wall::top(p.walls[1]));
+  }
   dem::BondOptions bo;
   bo.gap_mode = dem::GapBond::stress_free;
-  e->bond_touching(0.45 * kR, bo);  // neighbours only (next-nearest are 2 sqrt(3) - 2 r_max apart and more)
+  bo.include_walls = !p.walls.empty();
+  // generated layouts: neighbours only (next-nearest are 2 sqrt(3) - 2 r_max apart and more)
+  e->bond_touching(p.tolerance, bo);
   return e;
+}
+
+std::unique_ptr<dem::Engine> build(const std::string& kind, int n, double ks_over_kn) {
+  Packing p;
+  p.kind = kind; p.n = n; p.ks_over_kn = ks_over_kn;
+  return build(p);
 }
 
 // Whether a run of the engine at dt grows: small pseudo-random velocities, `steps` steps; the
 // largest displacement over the last eighth of the run against that over the first eighth.
-bool grows(const std::string& kind, int n, double ks, double dt, int steps, double& ratio) {
-  auto e = build(kind, n, ks);
+bool grows(const Packing& p, double dt, int steps, double& ratio) {
+  auto e = build(p);
   const std::size_t m = e->size();
   const std::vector<double> x0(e->x().begin(), e->x().end()), y0(e->y().begin(), e->y().end());
   unsigned long long s = 1181783497276652981ull;
   auto rnd = [&] { s ^= s << 13; s ^= s >> 7; s ^= s << 17; return double(s >> 11) / 9007199254740992.0 - 0.5; };
   for (std::size_t i = 0; i < m; ++i) {
     e->set_velocity(i, 1e-9 * rnd(), 1e-9 * rnd());
-    e->set_angular_velocity(i, 1e-9 / kR * rnd());
+    e->set_angular_velocity(i, 1e-9 / e->radius()[i] * rnd());
   }
   double early = 0, late = 0;
   try {
@@ -103,7 +161,7 @@ bool grows(const std::string& kind, int n, double ks, double dt, int steps, doub
       e->step(dt, true);
       double d = 0;
       for (std::size_t i = 0; i < m; ++i)
-        d = std::max({d, std::abs(e->x()[i] - x0[i]), std::abs(e->y()[i] - y0[i]), std::abs(e->theta()[i]) * kR});
+        d = std::max({d, std::abs(e->x()[i] - x0[i]), std::abs(e->y()[i] - y0[i]), std::abs(e->theta()[i]) * e->radius()[i]});
       if (k < steps / 8) early = std::max(early, d);
       if (k >= steps - steps / 8) late = std::max(late, d);
       if (!std::isfinite(d) || d > 1e-6 * kR) { ratio = INFINITY; return true; }  // far beyond the seed
@@ -117,19 +175,21 @@ bool grows(const std::string& kind, int n, double ks, double dt, int steps, doub
 }
 
 nlohmann::json cmd_modes(const Opts& o) {
-  const std::string kind = o.str("packing", "pair");
-  const int n = int(o.num("n", kind == "chain" ? 8 : 2));
-  const double ks = o.num("ks-over-kn", 0.4);
+  const Packing pk = packing(o);
+  const std::string& kind = pk.kind;
+  const double ks = pk.ks_over_kn;
   const int steps = int(o.num("steps", 4000));
-  auto e = build(kind, n, ks);
+  auto e = build(pk);
   const int m = int(e->size());
   std::vector<Spring> springs;
-  const dem::MaterialParams mat = material(ks);
+  const dem::MaterialParams mat = material(ks, pk.kn_over_d);
+  std::size_t wall_bonds = 0;
   for (const auto& c : e->contacts()) {
-    if (!c.bonded || c.j < 0) continue;
-    const double ri = e->radius()[c.i], rj = e->radius()[c.j];
-    const double kn = mat.kn_over_d * (ri + rj);  // kn = (kn/d) d (paper 2.4)
+    if (!c.bonded) continue;
+    const double ri = e->radius()[c.i], rj = c.j >= 0 ? e->radius()[c.j] : 0.0;
+    const double kn = mat.kn_over_d * (c.j >= 0 ? ri + rj : 2.0 * ri);  // kn = (kn/d) d, d = 2 r for a wall (paper 2.4)
     springs.push_back({c.i, c.j, c.nx, c.ny, ri, rj, kn, mat.ks_over_kn * kn});
+    wall_bonds += c.j < 0;
   }
   const std::vector<double> mass(e->mass().begin(), e->mass().end()), inertia(e->inertia().begin(), e->inertia().end());
   const Eigen::VectorXd w = normal_frequencies(assemble_stiffness(m, springs), assemble_mass(mass, inertia));
@@ -137,16 +197,16 @@ nlohmann::json cmd_modes(const Opts& o) {
   const auto cts = e->critical_time_step();
   // Bisection for the step at which the run grows, in [0.9, 1.1] x dt_exact.
   double lo = 0.9, hi = 1.1, ratio = 0;
-  const bool lo_grows = grows(kind, n, ks, lo * dt_exact, steps, ratio);
-  const bool hi_grows = grows(kind, n, ks, hi * dt_exact, steps, ratio);
+  const bool lo_grows = grows(pk, lo * dt_exact, steps, ratio);
+  const bool hi_grows = grows(pk, hi * dt_exact, steps, ratio);
   for (int it = 0; it < 22 && !lo_grows && hi_grows; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (grows(kind, n, ks, mid * dt_exact, steps, ratio) ? hi : lo) = mid;
+    (grows(pk, mid * dt_exact, steps, ratio) ? hi : lo) = mid;
   }
   nlohmann::json freqs = nlohmann::json::array();
   for (Eigen::Index i = 0; i < w.size(); ++i) freqs.push_back(w(i));
-  return {{"packing", kind}, {"disks", m}, {"bonds", springs.size()}, {"ks_over_kn", ks},
-          {"kn_over_d", mat.kn_over_d}, {"radius", kR}, {"density", kRho}, {"mass0", mass[0]}, {"inertia0", inertia[0]},
+  return {{"packing", kind}, {"disks", m}, {"bonds", springs.size()}, {"wall_bonds", wall_bonds}, {"ks_over_kn", ks},
+          {"kn_over_d", mat.kn_over_d}, {"radius", e->radius()[0]}, {"density", pk.density}, {"mass0", mass[0]}, {"inertia0", inertia[0]},
           {"omega", freqs}, {"omega_max", w_max}, {"dt_exact", dt_exact},
           {"engine_dt_crit", cts.dt_crit}, {"engine_dt_current_contacts", cts.dt_current_contacts},
           {"engine_omega_bound", cts.omega_max}, {"engine_dt_allowed", cts.dt_allowed},

@@ -14,7 +14,7 @@ target_include_directories(lbde_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbde_lb PUBLIC OpenMP::OpenMP_CXX)
 
 add_library(lbde_scene STATIC scene/key_registry.cpp scene/toml_reader.cpp scene/scene_loader.cpp
-  scene/dem_scene_loader.cpp scene/particle_csv.cpp)
+  scene/dem_scene_loader.cpp scene/particle_csv.cpp scene/container_loader.cpp)
 target_include_directories(lbde_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbde_scene PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 
@@ -25,7 +25,7 @@ target_include_directories(lbde_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(dem)
 
 add_library(lbde_coupling STATIC coupling/solid_map.cpp coupling/particle_boundary.cpp coupling/coupler.cpp
-  coupling/coupler_state_io.cpp)
+  coupling/coupler_state_io.cpp coupling/container_boundary.cpp)
 target_link_libraries(lbde_coupling PUBLIC lbde_lb lbde_dem)
 
 add_library(lbde_sim STATIC sim/fluid_setup.cpp sim/model.cpp sim/snapshot.cpp sim/reporters.cpp sim/pressure_columns.cpp

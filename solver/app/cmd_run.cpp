@@ -56,6 +56,9 @@ std::vector<std::unique_ptr<sim::Reporter>> make_reporters(const scene::Scene& s
   if (model.coupler())
     r.push_back(std::make_unique<sim::HydroForceReporter>(
         out + "/hydro_forces.csv", sc.output.forces_every ? sc.output.forces_every : sc.output.monitor_every, mode));
+  if (model.container())
+    r.push_back(std::make_unique<sim::ContainerReporter>(
+        out + "/container.csv", sc.output.forces_every ? sc.output.forces_every : sc.output.monitor_every, mode));
   return r;
 }
 

@@ -1,5 +1,7 @@
 #include "coupling/particle_boundary.hpp"
 
+#include "coupling/curved_link.hpp"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -28,16 +30,8 @@ static_assert(kEx[5] == D2Q9::ex[5] && kEy[8] == D2Q9::ey[8] && kEx[6] == D2Q9::
 }  // namespace
 
 double link_wall_fraction(const DiskGeometry& g, std::size_t d, int i, int j, int k) {
-  // |d + q e|^2 = r^2 with d = x_FB - c: a q^2 + 2 b q + c0 = 0, a = |e|^2, b = d.e, c0 = |d|^2 - r^2.
-  const double dx = i - g.x[d], dy = j - g.y[d];
-  const double ex = D2Q9::ex[k], ey = D2Q9::ey[k];
-  const double a = ex * ex + ey * ey, b = dx * ex + dy * ey, c0 = dx * dx + dy * dy - g.r[d] * g.r[d];
-  const double disc = std::max(0.0, b * b - a * c0);
-  // Smaller root (-b - sqrt(disc)) / a, written as c0 / (-b + sqrt(disc)) to avoid cancellation
-  // (the FB node is outside, c0 >= 0, and the link points inwards, b < 0).
-  const double den = -b + std::sqrt(disc);
-  const double q = den > 0 ? c0 / den : 0.5;
-  return std::clamp(q, 0.0, 1.0);
+  // the FB node outside the disk: the smaller root (curved_link.hpp)
+  return circle_link_fraction(i - g.x[d], j - g.y[d], D2Q9::ex[k], D2Q9::ey[k], g.r[d], FluidSide::outside);
 }
 
 std::string ParticleBoundary::describe() const {
@@ -328,21 +322,9 @@ double ParticleBoundary::exchange_disk(std::size_t d, double* fn) {
       // alpha_i = 3 w_i rho C^2 (paper, after eq. 6) with the FB node's density: the wall then imposes
       // the fluid velocity V_b whatever the local density (README.md: why not the reference density).
       const double moving = kMinus2x3w[k] * rho_of(L) * eu;  // moving-wall term -2 alpha V_b . e_i (paper eq. 6)
-      double fo;
-      if (!Interpolating || !L.interpolated) {
-        // f_{-sigma i}(x_FB, t + dt) = f_{sigma i}(x_FB, t+) - 2 alpha V_b . e_i   (paper eq. 6)
-        fo = fk + moving;
-      } else if (const double q = qs[l]; q < 0.5) {
-        // f_o(x_FB, t+1) = 2q f_k(x_FB, t+) + (1 - 2q) f_k(x_FB - e_k, t+) + moving term
-        // (Bouzidi, Firdaouss & Lallemand 2001, linear, q < 1/2; moving-wall term: Lallemand & Luo 2003).
-        // f_k(x_FB - e_k, t+), the population k entering x_FB, sits one step -e_k from `in`.
-        fo = 2.0 * q * fk + (1.0 - 2.0 * q) * fn[in - shift_[k]] + moving;
-      } else {
-        // f_o(x_FB, t+1) = [f_k(x_FB, t+) + (2q - 1) f_o(x_FB, t+) + moving term] / (2q)
-        // (Bouzidi et al. 2001, linear, q >= 1/2; moving-wall term / 2q: Lallemand & Luo 2003).
-        // f_o(x_FB, t+), the FB node's post-collision population o, sits one step -e_k from `out`.
-        fo = (fk + (2.0 * q - 1.0) * fn[out - shift_[k]] + moving) / (2.0 * q);
-      }
+      // simple (paper eq. 6) or Bouzidi et al. (2001) with the moving-wall term (curved_link.hpp)
+      const double fo = curved_bounce_back<Interpolating>(fn, in, out, shift_[k], L.interpolated,
+                                                              Interpolating ? qs[l] : 0.5, fk, moving);
       fn[out] = fo;
       mass += fo - fk;  // f_k left the fluid into the SB node, f_o entered it
       // Momentum the fluid loses through the link: F = (f_k(t+) + f_o(t + dt)) e_k (Ladd 1994; Mei et

@@ -121,6 +121,21 @@ const std::vector<KeySpec>& key_registry() {
        "either (verification/disk_torque)."},
       {"coupling.thickness", "float", "m", "dem.thickness",
        "Depth that turns the 2D force per unit depth into the DEM force (one converter, sim/model.cpp)."},
+      // [container]
+      {"container.x", "float", "m", "required with [container]",
+       "Centre x of a circular container: the fluid inside the circle, the lattice outside it solid (a fluid "
+       "node lies strictly inside the circle). The circle lies inside the box, a node spacing h from each side."},
+      {"container.y", "float", "m", "required with [container]", "Centre y of the circular container."},
+      {"container.radius", "float", "m", "required with [container]", "Radius of the circular container (> 0)."},
+      {"container.omega", "float", "rad/s", "0",
+       "Angular velocity of the container wall about its centre, imposed from t = 0 (0: at rest); the wall "
+       "velocity omega x r enters the moving-wall term of the bounce-back (paper eq. 6). Wall speed |omega| r "
+       "at most 0.1 C."},
+      {"container.bounce_back", "string", "-", "\"simple\"",
+       "Container wall: \"simple\" (Ladd's bounce-back, wall at the link middle, paper eq. 6) or \"bouzidi\" "
+       "(interpolated bounce-back, Bouzidi, Firdaouss & Lallemand 2001, wall at the exact circle crossing). "
+       "Force and torque on the wall (momentum exchange, Ladd 1994) go to container.csv every "
+       "output.forces_every steps. Disks start at least 2 h inside the wall (its links ignore the disks)."},
       // [run]
       {"run.steps", "integer", "-", "one of steps, time, steady_tol", "Number of LB steps."},
       {"run.time", "float", "s", "one of steps, time, steady_tol",
@@ -203,7 +218,8 @@ const std::vector<KeySpec>& key_registry() {
        "Steps between dumps of every interaction to contacts.csv (disks, wall, normal, contact point, "
        "overlap, Fn, Fs, bond state; 0: off)."},
       {"output.forces_every", "integer", "-", "0",
-       "Steps between rows of hydro_forces.csv (per-disk hydrodynamic force and torque; 0: monitor_every)."},
+       "Steps between rows of hydro_forces.csv (per-disk hydrodynamic force and torque) and of container.csv "
+       "(force and torque per unit depth on the [container] wall); 0: monitor_every."},
       {"output.monitor_every", "integer", "-", "100",
        "Steps between rows of timeseries.csv (0: first and last row only)."},
       {"output.checkpoint_every", "integer", "-", "0",

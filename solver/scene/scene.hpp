@@ -130,6 +130,16 @@ struct CouplingSpec {
   bool wall_density_rho0 = false;  // coupling.wall_density = "rho0": alpha of the moving-wall term with rho0
 };
 
+// [container]: the fluid inside a circle, the lattice outside it solid; the circle a wall at rest
+// or rotating about its centre (coupling/container_boundary.hpp).
+struct ContainerSpec {
+  bool present = false;
+  Vec2 centre{0, 0};  // m
+  double radius = 0;  // m
+  double omega = 0;   // rad/s (0: at rest)
+  BounceBack bounce_back = BounceBack::simple;
+};
+
 struct Scene {
   std::string file;
   bool has_fluid = false;
@@ -140,6 +150,7 @@ struct Scene {
   std::array<SideSpec, 4> sides;      // left, right, bottom, top (lb::Side order)
   DemSpec dem;
   CouplingSpec coupling;
+  ContainerSpec container;
   RunSpec run;
   OutputSpec output;
   nlohmann::json resolved;            // every key with its effective value

@@ -2,6 +2,7 @@
 #include <sstream>
 
 #include "scene/scene.hpp"
+#include "scene/container_scene.hpp"
 #include "scene/dem_scene.hpp"
 #include "scene/toml_reader.hpp"
 #include "units/unit_converter.hpp"
@@ -302,6 +303,7 @@ Scene load_scene_table(toml::table root, const std::string& file, const std::vec
   }
   if (sc.dem.present) read_dem(r, sc);
   if (sc.dem.present && sc.has_fluid) read_coupling(r, sc);
+  read_container(r, sc);
   read_run(r, sc.run);
   r.require(sc.run.steady_quantity != "torque" || (sc.dem.present && sc.has_fluid), "run.steady_quantity",
             "\"torque\" watches the hydrodynamic torque on the disks: the scene has no disks in a fluid");

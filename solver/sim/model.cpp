@@ -25,6 +25,22 @@ Model::Model(const scene::Scene& sc, int threads) : scene_(sc) {
     uc_ = std::make_unique<units::UnitConverter>(make_converter(sc));
     fluid_ = make_fluid(sc, *uc_);
     dt_ = uc_->dt();
+    if (sc.container.present) {
+      coupling::ContainerGeometry g;
+      // Node (i, j) sits at ((i + 1/2) h, (j + 1/2) h): index coordinate = x / h - 1/2.
+      g.x = uc_->length_to_lattice(sc.container.centre[0]) - 0.5;
+      g.y = uc_->length_to_lattice(sc.container.centre[1]) - 0.5;
+      g.r = uc_->length_to_lattice(sc.container.radius);
+      g.omega = sc.container.omega * uc_->dt();  // rad per LB step
+      const auto scheme = sc.container.bounce_back == scene::BounceBack::bouzidi ? coupling::BounceBack::bouzidi
+                                                                               : coupling::BounceBack::simple;
+      try {
+        container_ = &static_cast<coupling::ContainerBoundary&>(
+            fluid_->add_boundary(std::make_unique<coupling::ContainerBoundary>(fluid_->lattice(), g, scheme)));
+      } catch (const std::invalid_argument& e) {
+        throw scene::SceneError(sc.file, "container.radius", e.what());
+      }
+    }
   }
   if (sc.dem.present) build_engine(threads);
   if (fluid_ && engine_) {
@@ -52,6 +68,7 @@ Model::Model(const scene::Scene& sc, int threads) : scene_(sc) {
   } else if (engine_) {
     dt_ = dt_dem_;
   }
+  update_solid_mask();
   if (fluid_ && sc.run.adaptive()) build_step_control();
 }
 
@@ -71,8 +88,21 @@ void Model::build_step_control() {
   adapt_step();  // the schedule's change at t = 0, or a first look at the initial state
 }
 
-const std::int32_t* Model::fluid_skip() const {
-  return coupler_ ? coupler_->solid_map().owners().data() : nullptr;
+const std::int32_t* Model::fluid_skip() const { return solid_mask(); }
+
+const std::int32_t* Model::solid_mask() const {
+  if (coupler_ && container_) return solid_.data();
+  if (coupler_) return coupler_->solid_map().owners().data();
+  if (container_) return container_->mask().data();
+  return nullptr;
+}
+
+void Model::update_solid_mask() {
+  if (!(coupler_ && container_)) return;
+  const auto& disks = coupler_->solid_map().owners();
+  const auto& outside = container_->mask();
+  solid_.resize(disks.size());
+  for (std::size_t c = 0; c < disks.size(); ++c) solid_[c] = disks[c] >= 0 ? disks[c] : outside[c];
 }
 
 bool Model::reached_time(double t) const {
@@ -246,8 +276,10 @@ void Model::apply_sinks() {
 }
 
 void Model::step() {
-  if (coupler_)
+  if (coupler_) {
     coupler_->step();
+    update_solid_mask();
+  }
   else if (fluid_)
     fluid_->step();
   else

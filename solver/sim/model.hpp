@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "coupling/container_boundary.hpp"
 #include "coupling/coupler.hpp"
 #include "dem/engine.hpp"
 #include "lb/fluid.hpp"
@@ -50,6 +51,11 @@ class Model {
   const dem::Engine* engine() const { return engine_.get(); }
   coupling::Coupler* coupler() { return coupler_.get(); }
   const coupling::Coupler* coupler() const { return coupler_.get(); }
+  // The circular container (scene [container]; null without one), owned by the fluid.
+  const coupling::ContainerBoundary* container() const { return container_; }
+  // Per node (row-major), >= 0 where the node is solid (a disk's index, or 0 outside the
+  // container), -1 where it is fluid; null when every node is fluid (no disks, no container).
+  const std::int32_t* solid_mask() const;
   const units::UnitConverter* units() const { return uc_.get(); }  // the current LB step's
   // The scene's own LB step's converter (the same as units() with a fixed step).
   const units::UnitConverter* scene_units() const { return uc_built_ ? uc_built_.get() : uc_.get(); }
@@ -98,6 +104,9 @@ class Model {
   std::unique_ptr<lb::Fluid> fluid_;
   std::unique_ptr<dem::Engine> engine_;
   std::unique_ptr<coupling::Coupler> coupler_;
+  coupling::ContainerBoundary* container_ = nullptr;
+  std::vector<std::int32_t> solid_;  // disks and container together (both present), after each map
+  void update_solid_mask();
   double dt_ = 0, dt_dem_ = 0;
   long long steps_ = 0;
   std::vector<Removal> removals_;

@@ -53,6 +53,7 @@ void Model::load_state(std::istream& in) {
   if (fluid_) fluid_->load_state(in);
   if (engine_) engine_->load_state(in);
   if (coupler_) coupler_->load_state(in);
+  update_solid_mask();
   steps_ = steps;
   removals_ = std::move(removals);
   removed_mass_ = removed_mass;

@@ -21,12 +21,12 @@ void PressureColumnReporter::observe(const Model& model, bool last) {
   if (!when_.due(model.steps(), last)) return;
   const lb::Fluid& fluid = *model.fluid();
   const auto& uc = *model.units();
-  const coupling::SolidMap* map = model.coupler() ? &model.coupler()->solid_map() : nullptr;
+  const std::int32_t* solid_mask = model.solid_mask();
   const double h = uc.h();
   for (std::size_t k = 0; k < columns_.size(); ++k) {
     const int i = columns_[k];
     for (int j = 0; j < fluid.lattice().ny(); ++j) {
-      const bool solid = map && map->solid(i, j);
+      const bool solid = solid_mask && solid_mask[std::size_t(i) + std::size_t(fluid.lattice().nx()) * j] >= 0;
       const double p = solid ? 0.0 : uc.pressure_to_si(fluid.node(i, j).rho);  // p = c_s^2 (rho - rho0), paper 2.2
       csv_.row({double(model.steps()), model.time(), double(k), (i + 0.5) * h, (j + 0.5) * h, p, solid ? 0.0 : 1.0});
     }

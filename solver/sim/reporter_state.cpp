@@ -79,6 +79,8 @@ void ContactReporter::save_state(io::BinWriter& w) const { save_series(w, when_.
 void ContactReporter::load_state(io::BinReader& r) { when_.restore(load_series(r, csv_)); }
 void HydroForceReporter::save_state(io::BinWriter& w) const { save_series(w, when_.done(), csv_); }
 void HydroForceReporter::load_state(io::BinReader& r) { when_.restore(load_series(r, csv_)); }
+void ContainerReporter::save_state(io::BinWriter& w) const { save_series(w, when_.done(), csv_); }
+void ContainerReporter::load_state(io::BinReader& r) { when_.restore(load_series(r, csv_)); }
 // Event logs: the count stands where the cadence does.
 void RemovalReporter::save_state(io::BinWriter& w) const { save_series(w, (long long)written_, csv_); }
 void RemovalReporter::load_state(io::BinReader& r) { written_ = std::size_t(load_series(r, csv_)); }

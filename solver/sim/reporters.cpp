@@ -13,14 +13,14 @@ Monitors monitors(const Model& model) {
   Monitors m;
   const lb::Fluid& fluid = *model.fluid();
   const auto& uc = *model.units();
-  const coupling::SolidMap* map = model.coupler() ? &model.coupler()->solid_map() : nullptr;
+  const std::int32_t* solid = model.solid_mask();
   double mass = 0, jx = 0, jy = 0, ke = 0, umax2 = 0;
   const auto& lat = fluid.lattice();
   std::vector<lb::Moments> row(static_cast<std::size_t>(lat.nx()));
   for (int j = 0; j < lat.ny(); ++j) {
     fluid.row_moments(j, row.data());
     for (int i = 0; i < lat.nx(); ++i) {
-      if (map && map->solid(i, j)) continue;
+      if (solid && solid[std::size_t(i) + std::size_t(lat.nx()) * j] >= 0) continue;
       const lb::Moments& q = row[std::size_t(i)];
       const double u2 = q.ux * q.ux + q.uy * q.uy;
       mass += q.rho;
@@ -200,6 +200,18 @@ void HydroForceReporter::observe(const Model& model, bool last) {
   for (std::size_t d = 0; d < c.applied_fx().size(); ++d)
     csv_.row({double(model.steps()), model.time(), double(d), c.applied_fx()[d], c.applied_fy()[d],
               c.applied_torque()[d], c.step_fx()[d], c.step_fy()[d], c.step_torque()[d]});
+}
+
+ContainerReporter::ContainerReporter(const std::string& path, long long every, io::TimeSeriesCsv::Open mode)
+    : when_(every), csv_(path, {"step", "time", "fx", "fy", "torque"}, mode) {}
+
+void ContainerReporter::observe(const Model& model, bool last) {
+  if (!when_.due(model.steps(), last) || model.steps() == 0) return;
+  const auto& c = *model.container();
+  const auto& uc = *model.units();
+  // The last step's link sums (no two-step average), per unit depth: N/m and N m/m.
+  csv_.row({double(model.steps()), model.time(), uc.force_per_depth_to_si(c.fx()), uc.force_per_depth_to_si(c.fy()),
+            uc.torque_per_depth_to_si(c.torque())});
 }
 
 }  // namespace lbde::sim

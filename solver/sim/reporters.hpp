@@ -167,4 +167,17 @@ class HydroForceReporter final : public Reporter {
   io::TimeSeriesCsv csv_;
 };
 
+// container.csv: force and torque per unit depth on the circular container's wall (scene [container]).
+class ContainerReporter final : public Reporter {
+ public:
+  ContainerReporter(const std::string& path, long long every, io::TimeSeriesCsv::Open mode);
+  void observe(const Model& model, bool last) override;
+  void save_state(io::BinWriter& w) const override;
+  void load_state(io::BinReader& r) override;
+
+ private:
+  Cadence when_;
+  io::TimeSeriesCsv csv_;
+};
+
 }  // namespace lbde::sim

@@ -28,10 +28,9 @@ double seconds_since(Clock::time_point t0) {
 void check_state(const Model& model) {
   const lb::Fluid& fluid = *model.fluid();
   const auto& uc = *model.units();
-  const coupling::SolidMap* map = model.coupler() ? &model.coupler()->solid_map() : nullptr;
   const auto& lat = fluid.lattice();
   // |u| < C (lattice speed 1) and rho > 0 at every fluid node; solid nodes are never read back.
-  const long long bad = fluid.first_unbounded(1.0, map ? map->owners().data() : nullptr);
+  const long long bad = fluid.first_unbounded(1.0, model.solid_mask());
   if (bad < 0) return;
   const int i = int(bad % lat.nx()), j = int(bad / lat.nx());
   const lb::Moments m = fluid.node(i, j);

@@ -49,14 +49,34 @@ void snapshot_into(const lb::Fluid& fluid, const units::UnitConverter& uc, const
   }
 }
 
+namespace {
+// Nodes outside the circular container: flagged solid, with the wall's velocity omega x r there.
+void mark_container(const Model& model, io::FieldSnapshot& s) {
+  if (!model.container()) return;
+  const auto& c = model.scene().container;
+  const auto& outside = model.container()->mask();
+  for (std::size_t n = 0; n < outside.size(); ++n) {
+    if (outside[n] < 0) continue;
+    const double x = (double(n % std::size_t(s.nx)) + 0.5) * s.h, y = (double(n / std::size_t(s.nx)) + 0.5) * s.h;
+    s.solid[n] = 1;
+    s.ux[n] = -c.omega * (y - c.centre[1]);
+    s.uy[n] = c.omega * (x - c.centre[0]);
+    s.rho[n] = model.units()->rho0();
+    s.p[n] = 0.0;
+  }
+}
+}  // namespace
+
 io::FieldSnapshot snapshot(const Model& model) {
   io::FieldSnapshot s = snapshot(*model.fluid(), *model.units(), model.coupler());
+  mark_container(model, s);
   s.time = model.time();  // the model's clock (with an adaptive step, not steps x the current dt)
   return s;
 }
 
 void FieldMean::add(const Model& model) {
   snapshot_into(*model.fluid(), *model.units(), model.coupler(), now_, work_);
+  mark_container(model, now_);
   add(now_);
 }
 

@@ -11,13 +11,22 @@
 //       (from the wall stress r d(u/r)/dr at r = a and the Wronskian J2 Y1 - J1 Y2 = 2/(pi x)).
 //   lbde_rotating_reference drum --times ... --radii ... [--terms N]
 //       spin-up of fluid in a drum of radius a impulsively rotated at Omega:
-//         u(r, t) = r - 2 sum_n J1(j_n r) / (j_n J0(j_n)) exp(-j_n^2 t),  j_n the zeros of J1
-//       (gsl_sf_bessel_zero_J1); torque T(t)/(4 pi mu Omega a^2) = sum_n exp(-j_n^2 t) (the wall
-//       stress of each term: -2 J1'(j_n) + 2 J1(j_n) = ... in the same units; see the case).
-//   lbde_rotating_reference couette --b B --times ... [--terms N]
+//         u(r, t) = r + 2 sum_n J1(j_n r) / (j_n J0(j_n)) exp(-j_n^2 t),  j_n the zeros of J1
+//       (the Fourier-Bessel series of -r: int_0^1 r^2 J1(j r) dr = J2(j)/j, J2(j_n) = -J0(j_n))
+//       (gsl_sf_bessel_zero_J1; Batchelor 1967 sec. 4.3 for the diffusion of vorticity); torque on
+//       the wall T(t)/(4 pi mu Omega a^2) = sum_n exp(-j_n^2 t) (the wall stress r d(u/r)/dr at r = 1
+//       of each term is 2 exp(-j_n^2 t), since J1'(j_n) = J0(j_n) where J1(j_n) = 0).
+//   lbde_rotating_reference couette --b B --times ... --radii ... [--terms N]
 //       start-up of circular Couette flow, inner radius 1 rotating, outer b fixed: eigenvalues l_n,
 //       the roots of J1(l) Y1(l b) - J1(l b) Y1(l) (bracketed on a grid, refined by GSL's Brent
-//       solver); the steady torque 4 pi mu Omega a^2 b^2 / (b^2 - a^2).
+//       solver); the steady torque 4 pi mu Omega a^2 b^2 / (b^2 - a^2). With u_s = (b^2/r - r)/(b^2 - 1)
+//       and phi_n(r) = J1(l_n r) Y1(l_n) - J1(l_n) Y1(l_n r) (phi_n(1) = phi_n(b) = 0):
+//         u(r, t) = u_s(r) - sum_n c_n phi_n(r) exp(-l_n^2 t),  c_n = (int_1^b r u_s phi_n) / (int_1^b r phi_n^2)
+//       int r u_s phi_n = phi_n'(1) / l_n^2 = -2 / (pi l_n^2) (Green's identity and the Wronskian
+//       J1 Y1' - J1' Y1 = 2 / (pi x)), int r phi_n^2 = (b^2 phi_n'(b)^2 - phi_n'(1)^2) / (2 l_n^2)
+//       (Lommel's integral, Watson 1944 sec. 5.11); torques in 4 pi mu Omega a^2 from -r d(u/r)/dr / 2
+//       at r = 1 (inner) and -b^2 d(u/r)/dr / 2 ... at r = b (outer): inner b^2/(b^2 - 1) - (1/pi) sum c_n e_n,
+//       outer b^2/(b^2 - 1) + (b^2/2) sum c_n phi_n'(b) e_n, e_n = exp(-l_n^2 t).
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_roots.h>
@@ -95,11 +104,13 @@ nlohmann::json drum(const std::vector<double>& times, const std::vector<double>&
   for (double t : times) {
     nlohmann::json u = nlohmann::json::array();
     for (double r : radii) {
-      double s = r;  // rigid rotation, minus the decaying modes
-      for (double j : zeros) s -= 2.0 * gsl_sf_bessel_J1(j * r) / (j * gsl_sf_bessel_J0(j)) * std::exp(-j * j * t);
+      double s = r;  // rigid rotation, plus the decaying modes (J0(j_n) < 0 for odd n: they slow it)
+      for (double j : zeros) s += 2.0 * gsl_sf_bessel_J1(j * r) / (j * gsl_sf_bessel_J0(j)) * std::exp(-j * j * t);
       u.push_back(s);
     }
-    rows.push_back({{"t", t}, {"u", u}});
+    double torque = 0;  // sum_n exp(-j_n^2 t)
+    for (double j : zeros) torque += std::exp(-j * j * t);
+    rows.push_back({{"t", t}, {"u", u}, {"torque", torque}});
   }
   return {{"problem", "drum"}, {"radii", radii}, {"zeros", zeros}, {"rows", rows}};
 }
@@ -112,7 +123,11 @@ double couette_char(double l, void* p) {  // J1(l) Y1(l b) - J1(l b) Y1(l)
   return gsl_sf_bessel_J1(l) * gsl_sf_bessel_Y1(l * b) - gsl_sf_bessel_J1(l * b) * gsl_sf_bessel_Y1(l);
 }
 
-nlohmann::json couette(double b, int terms) {
+// d/dx of J1 and Y1: Z1'(x) = Z0(x) - Z1(x) / x (Abramowitz & Stegun 9.1.27).
+double dJ1(double x) { return gsl_sf_bessel_J0(x) - gsl_sf_bessel_J1(x) / x; }
+double dY1(double x) { return gsl_sf_bessel_Y0(x) - gsl_sf_bessel_Y1(x) / x; }
+
+nlohmann::json couette(double b, int terms, const std::vector<double>& times, const std::vector<double>& radii) {
   CouetteArgs ca{b};
   gsl_function F{couette_char, &ca};
   std::vector<double> roots;
@@ -135,7 +150,38 @@ nlohmann::json couette(double b, int terms) {
     flo = fhi;
   }
   gsl_root_fsolver_free(s);
-  return {{"problem", "couette"}, {"b", b}, {"roots", roots}, {"steady_torque_over_4pi_mu_Omega_a2", b * b / (b * b - 1)}};
+  // c_n and phi_n'(b) (header comment)
+  std::vector<double> c, dphi_b;
+  for (double l : roots) {
+    const double d1 = -2.0 / M_PI;  // phi_n'(1), from the Wronskian
+    const double db = l * (dJ1(l * b) * gsl_sf_bessel_Y1(l) - gsl_sf_bessel_J1(l) * dY1(l * b));
+    const double norm = (b * b * db * db - d1 * d1) / (2.0 * l * l);
+    c.push_back(d1 / (l * l) / norm);
+    dphi_b.push_back(db);
+  }
+  const double steady = b * b / (b * b - 1);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double t : times) {
+    double inner = steady, outer = steady;
+    nlohmann::json u = nlohmann::json::array();
+    for (std::size_t n = 0; n < roots.size(); ++n) {
+      const double e = std::exp(-roots[n] * roots[n] * t);
+      inner -= c[n] * e / M_PI;
+      outer += 0.5 * b * b * c[n] * dphi_b[n] * e;
+    }
+    for (double r : radii) {
+      double v = (b * b / r - r) / (b * b - 1);
+      for (std::size_t n = 0; n < roots.size(); ++n) {
+        const double l = roots[n];
+        const double phi = gsl_sf_bessel_J1(l * r) * gsl_sf_bessel_Y1(l) - gsl_sf_bessel_J1(l) * gsl_sf_bessel_Y1(l * r);
+        v -= c[n] * phi * std::exp(-l * l * t);
+      }
+      u.push_back(v);
+    }
+    rows.push_back({{"t", t}, {"u", u}, {"torque_inner", inner}, {"torque_outer", outer}});
+  }
+  return {{"problem", "couette"}, {"b", b}, {"roots", roots}, {"radii", radii}, {"rows", rows},
+          {"steady_torque_over_4pi_mu_Omega_a2", steady}};
 }
 
 }  // namespace
@@ -156,7 +202,7 @@ int main(int argc, char** argv) {
     nlohmann::json out;
     if (cmd == "cylinder") out = cylinder(times, radii);
     else if (cmd == "drum") out = drum(times, radii, terms);
-    else if (cmd == "couette") out = couette(kv.count("b") ? std::stod(kv["b"]) : 2.0, terms);
+    else if (cmd == "couette") out = couette(kv.count("b") ? std::stod(kv["b"]) : 2.0, terms, times, radii);
     else throw std::invalid_argument("unknown problem " + cmd);
     std::cout << out.dump(1) << "\n";
   } catch (const std::exception& e) {

@@ -39,6 +39,7 @@ LatticeParams lattice_params(const scene::Scene& sc, const units::UnitConverter&
     if (b.type == scene::SideType::moving_wall || b.type == scene::SideType::velocity)
       consider(std::hypot(b.velocity[0], b.velocity[1]), std::string("boundary.") + names[s] + ".velocity");
   }
+  if (sc.container.present) consider(sc.container.omega * sc.container.radius, "container.omega (wall speed)");
   // Plane Poiseuille centre-line estimate u = g H^2 / (8 nu) across the walls (White 2006, eq. 3-34).
   const double nu = sc.fluid.nu;
   consider(std::abs(sc.acceleration[0]) * sc.domain.ly * sc.domain.ly / (8 * nu), "force.acceleration (Poiseuille estimate)");

@@ -67,7 +67,9 @@ void totals(const lb::Fluid& f, const coupling::ContainerBoundary& w, double& m,
 }  // namespace
 
 class ContainerScheme : public ::testing::TestWithParam<coupling::BounceBack> {};
-INSTANTIATE_TEST_SUITE_P(Schemes, ContainerScheme, ::testing::Values(coupling::BounceBack::simple, coupling::BounceBack::bouzidi));
+INSTANTIATE_TEST_SUITE_P(BounceBack, ContainerScheme,
+                         ::testing::Values(coupling::BounceBack::simple, coupling::BounceBack::bouzidi),
+                         [](const auto& info) { return info.param == coupling::BounceBack::simple ? "simple" : "bouzidi"; });
 
 // Every link (fluid node strictly inside, neighbour along e_k not) once, none other; its q the
 // crossing of the link with the circle found by bisection on |x + s e_k - c| = r.

@@ -22,6 +22,10 @@ Checks (SI units; thresholds are the named constants below)
         the table), and against the step at which a run of the engine actually grows (bisection on
         dt / dt_exact in [0.9, 1.1], 22 halvings; growth: the displacement of the last eighth of a
         4000-step run over the first above 100): within BLOWUP_LIMIT of dt_exact.
+    (b') The HET's own bonded packing: the sample of validation/het (run_het.prepare_sample: pack.py's
+        dense polydisperse packing, seed run_het.SEED, drilled), bonded as validation/het/scene.toml bonds
+        it (dem.bond_tolerance, bond_gap = "stress_free", bond_walls to its bottom and top [[walls]];
+        kn/d, ks/kn and the density from the scene), the same checks as (b). No analytic spectrum.
     (c) Leapfrog dispersion: a bonded pair oscillating along its axis, stepped by the engine at
         dt = f x 2 / omega; its discrete frequency from the exact three-term recurrence of the
         positions, s_{n+1} + s_{n-1} = 2 cos(omega_d dt) s_n (least squares), against
@@ -63,6 +67,7 @@ PACKINGS["full"] = PACKINGS["gate"] + [
     ("hex4", "hexagonal patch, 61 disks", {"packing": "hex", "n": 4}),
     ("poly6", "polydisperse hexagonal patch, 127 disks", {"packing": "poly", "n": 6})]
 FRACTIONS = [0.05, 0.3, 0.6, 0.9, 0.99]
+HET_DIR = HERE.parent.parent / "validation" / "het"   # run_het.py, pack.py, scene.toml
 
 BASELINE = bl.Policy(path=HERE / "baseline.json", rows=False,
                      why="Thresholds only: every figure is checked against its reference.")
@@ -108,11 +113,36 @@ def analytic(key, d):
     return None
 
 
+def het_packing(case):
+    """The HET sample as validation/het builds it, and the tool's arguments to bond it as its scene does."""
+    sys.path.insert(0, str(HET_DIR))
+    import run_het  # noqa: E402  (validation/het/run_het.py: packing and drilling)
+    sc = runner.read_scene(HET_DIR / "scene.toml")
+    dem = sc["dem"]
+    # the tool's material (modes_main.cpp) must be the scene's
+    for key, tool_value in (("kn_over_d", 150e6), ("ks_over_kn", 0.4), ("density", 2650.0)):
+        if abs(dem[key] - tool_value) > 1e-12 * abs(tool_value):
+            raise RuntimeError(f"validation/het/scene.toml dem.{key} = {dem[key]} differs from lbde_dem_modes' {tool_value}")
+    if dem.get("bond_gap") != "stress_free" or not dem.get("bond_walls") or dem.get("mass_convention") != "disk":
+        raise RuntimeError("validation/het/scene.toml: the tool bonds stress-free, to the walls, disk masses")
+    walls = sorted(w["point"][1] for w in sc["walls"] if abs(w["normal"][0]) < 1e-12)  # the bottom and top walls
+    H = sc["domain"]["ly"]
+    t0 = time.perf_counter()
+    sample = run_het.prepare_sample(str(case.lbde), case.work / "het", run_het.L_BOX, H, run_het.SEED)
+    sample["pack_wall_s"] = time.perf_counter() - t0
+    args = {"packing": "csv", "csv": case.work / "het" / "particles.csv", "tolerance": dem["bond_tolerance"],
+            "walls_y": [walls[0], walls[-1]]}
+    return sample, args
+
+
 def body(case):
     exe = tool_path(case.lbde)
     thr, variants = [], []
     rows, spectra = [], {}
-    for key, label, args in PACKINGS[case.mode]:
+    het_sample, het_args = het_packing(case)
+    het_label = (f"HET sample, {het_sample['n_drilled']} disks (validation/het, seed {het_sample['packing']['seed']}, "
+                 "drilled, bonded to its walls)")
+    for key, label, args in PACKINGS[case.mode] + [("het", het_label, het_args)]:
         d = run(exe, "modes", **args)
         w = np.array(d["omega"])
         spectra[label] = w / d["omega_max"]
@@ -133,7 +163,11 @@ def body(case):
                                     crit_over_exact=d["engine_dt_crit"] / d["dt_exact"],
                                     current_over_exact=d["engine_dt_current_contacts"] / d["dt_exact"],
                                     blowup_over_exact=d["blowup_dt"] / d["dt_exact"],
-                                    spectrum_err=spec_err, wall_time_tool_s=d["wall_s"]))
+                                    spectrum_err=spec_err, wall_time_tool_s=d["wall_s"],
+                                    wall_bonds=d.get("wall_bonds", 0),
+                                    zero_modes=int(np.count_nonzero(w < 1e-6 * d["omega_max"]))))
+        if key == "het":
+            het = d
     variants.append({"name": "(a, b) bonded packings, kn/d = 150e6 N/m^2, r = 1 mm, rho = 2650 kg/m^3 "
                              "(N: disks; error: |dt_blowup / dt_exact - 1|)", "rows": rows})
     lf = run(exe, "leapfrog", fractions=FRACTIONS)
@@ -180,15 +214,25 @@ def body(case):
         ylabel="|dt_blowup / dt_exact - 1| [-]")
     case.add_figure("work_precision.png", fig, "Work-precision: the tool's wall time per packing (modes and the "
                     "bisection of 22 engine runs of 4000 steps) against the agreement of run and prediction.")
-    params = {"kn/d": "150e6 N/m^2", "ks/kn": "0.4 (0 for the analytic chain and triangle)", "radius": "1 mm",
+    params = {"HET packing": f"validation/het run_het.prepare_sample(l = {het_sample['l']:g} m, H = {het_sample['H']:g} m, "
+                             f"seed {het_sample['packing']['seed']}); bond tolerance {het_args['tolerance']:g} m, walls at "
+                             f"y = {het_args['walls_y']}",
+              "kn/d": "150e6 N/m^2", "ks/kn": "0.4 (0 for the analytic chain and triangle)", "radius": "1 mm",
               "density": "2650 kg/m^3", "mass convention": "disk, thickness 1 m (engine default)",
               "bonds": "stress-free, Cn/d = -1e12, Cs/d = 1e12 N/m (never break)", "damping": "none"}
     notes = [
         "The engine's dt_crit bounds any packing of the present disks (each with its most possible neighbours, a "
         "Gershgorin bound): it is 0.41 to 0.77 of the exact step here. With the present bonds the bound is exact for "
         "a single bond (the pair: ratio 1) and 0.77 to 0.98 of the exact step otherwise.",
-        "Not covered: the HET's own bonded packing (the tool builds its packings itself), damping (dashpots, local "
-        "damping: the engine's damped factor is not checked here).",
+        f"The HET sample: {het['disks']} disks, {het['bonds']} bonds ({het['wall_bonds']} to the walls), omega_max = "
+        f"{het['omega_max']:.6g} rad/s, exact step 2/omega_max = {het['dt_exact']:.6g} s; the engine's dt_crit "
+        f"{het['engine_dt_crit']:.6g} s ({het['engine_dt_crit'] / het['dt_exact']:.3f} of it), with the present bonds "
+        f"{het['engine_dt_current_contacts']:.6g} s ({het['engine_dt_current_contacts'] / het['dt_exact']:.3f}), the "
+        f"step it allows (dem.safety x dt_crit) {het['engine_dt_allowed']:.6g} s "
+        f"({het['engine_dt_allowed'] / het['dt_exact']:.3f}). Packing and drilling took {het_sample['pack_wall_s']:.1f} s. "
+        "Its bonds are unbreakable here (the linearised law does not depend on the cohesion); the zero modes are "
+        "the disks and clusters no bond holds (rattlers, the column's free sliding).",
+        "Not covered: damping (dashpots, local damping: the engine's damped factor is not checked here).",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 

@@ -1,5 +1,9 @@
 // lbde_dem_modes: normal modes of bonded disk packings (Eigen) against the DE engine.
 //   lbde_dem_modes modes    --packing pair|chain|triangle|hex|poly [--n N] [--ks-over-kn K] [--steps S]
+//   lbde_dem_modes modes    --packing csv --csv FILE [--tolerance T] [--walls-y Y0,Y1] [--ks-over-kn K]
+//       a saved packing (x,y,radius columns, SI), bonded as the HET scene bonds it (validation/het/
+//       scene.toml: dem.bond_at_start with dem.bond_tolerance T, bond_gap = "stress_free",
+//       bond_walls = true to a bottom wall at Y0 and a top wall at Y1)
 //   lbde_dem_modes leapfrog [--fractions 0.1,0.5,...] [--steps S]
 // modes: K phi = omega^2 M phi of the linearised contact law (stiffness.hpp); the exact critical step
 // of the engine's velocity Verlet, 2 / omega_max, against dem::Engine::critical_time_step() and
@@ -7,6 +11,7 @@
 // leapfrog: a bonded pair oscillating along its axis, stepped by the engine; its discrete frequency
 // against sin(omega_d dt / 2) = omega dt / 2. One JSON object on stdout, SI units.
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -74,21 +79,65 @@ void layout(const std::string& kind, int n, std::vector<double>& x, std::vector<
   }
 }
 
-std::unique_ptr<dem::Engine> build(const std::string& kind, int n, double ks_over_kn) {
-  auto e = std::make_unique<dem::Engine>(material(ks_over_kn));
-  std::vector<double> x, y, r;
-  layout(kind, n, x, y, r);
+// What to build: a generated layout, or a saved packing (kind "csv") with its bonding tolerance and walls.
+struct Packing {
+  std::string kind;
+  int n = 2;
+  double ks = 0.4;
+  std::vector<double> x, y, r;  // csv: the disks read
+  double tolerance = 0.0;       // csv: largest gap bonded [m]
+  std::vector<double> walls_y;  // csv: a bottom wall at walls_y[0], a top wall at walls_y[1]
+};
+
+void read_packing_csv(const std::string& path, Packing& p) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--csv: cannot open " + path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) head.push_back(h);
+  int ix = -1, iy = -1, ir = -1;
+  for (int k = 0; k < int(head.size()); ++k) {
+    if (head[k] == "x") ix = k;
+    if (head[k] == "y") iy = k;
+    if (head[k] == "radius") ir = k;
+  }
+  if (ix < 0 || iy < 0 || ir < 0) throw std::invalid_argument(path + ": header needs x,y,radius");
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    p.x.push_back(v.at(ix)), p.y.push_back(v.at(iy)), p.r.push_back(v.at(ir));
+  }
+  if (p.x.empty()) throw std::invalid_argument(path + ": no disks");
+}
+
+std::unique_ptr<dem::Engine> build(const Packing& pk) {
+  auto e = std::make_unique<dem::Engine>(material(pk.ks));
+  std::vector<double> x = pk.x, y = pk.y, r = pk.r;
+  if (pk.kind != "csv") layout(pk.kind, pk.n, x, y, r);
   for (std::size_t i = 0; i < x.size(); ++i) e->add_disk(x[i], y[i], r[i], kRho);
   dem::BondOptions bo;
   bo.gap_mode = dem::GapBond::stress_free;
-  e->bond_touching(0.45 * kR, bo);  // neighbours only (next-nearest are 2 sqrt(3) - 2 r_max apart and more)
+  if (pk.kind == "csv") {
+    if (pk.walls_y.size() == 2) {
+      e->add_wall(dem::Wall::bottom(pk.walls_y[0]));
+      e->add_wall(dem::Wall::top(pk.walls_y[1]));
+      bo.include_walls = true;
+    }
+    e->bond_touching(pk.tolerance, bo);
+  } else {
+    e->bond_touching(0.45 * kR, bo);  // neighbours only (next-nearest are 2 sqrt(3) - 2 r_max apart and more)
+  }
   return e;
 }
 
 // Whether a run of the engine at dt grows: small pseudo-random velocities, `steps` steps; the
 // largest displacement over the last eighth of the run against that over the first eighth.
-bool grows(const std::string& kind, int n, double ks, double dt, int steps, double& ratio) {
-  auto e = build(kind, n, ks);
+bool grows(const Packing& pk, double dt, int steps, double& ratio) {
+  auto e = build(pk);
   const std::size_t m = e->size();
   const std::vector<double> x0(e->x().begin(), e->x().end()), y0(e->y().begin(), e->y().end());
   unsigned long long s = 1181783497276652981ull;
@@ -117,18 +166,28 @@ bool grows(const std::string& kind, int n, double ks, double dt, int steps, doub
 }
 
 nlohmann::json cmd_modes(const Opts& o) {
-  const std::string kind = o.str("packing", "pair");
-  const int n = int(o.num("n", kind == "chain" ? 8 : 2));
-  const double ks = o.num("ks-over-kn", 0.4);
+  Packing pk;
+  pk.kind = o.str("packing", "pair");
+  const std::string& kind = pk.kind;
+  pk.n = int(o.num("n", kind == "chain" ? 8 : 2));
+  pk.ks = o.num("ks-over-kn", 0.4);
+  const double ks = pk.ks;
+  if (kind == "csv") {
+    read_packing_csv(o.str("csv", ""), pk);
+    pk.tolerance = o.num("tolerance", 0.0);
+    pk.walls_y = o.list("walls-y", {});
+    if (!pk.walls_y.empty() && pk.walls_y.size() != 2) throw std::invalid_argument("--walls-y: two values, Y0,Y1");
+  }
   const int steps = int(o.num("steps", 4000));
-  auto e = build(kind, n, ks);
+  auto e = build(pk);
   const int m = int(e->size());
   std::vector<Spring> springs;
   const dem::MaterialParams mat = material(ks);
   for (const auto& c : e->contacts()) {
-    if (!c.bonded || c.j < 0) continue;
-    const double ri = e->radius()[c.i], rj = e->radius()[c.j];
-    const double kn = mat.kn_over_d * (ri + rj);  // kn = (kn/d) d (paper 2.4)
+    if (!c.bonded) continue;
+    const double ri = e->radius()[c.i], rj = c.j >= 0 ? e->radius()[c.j] : 0.0;
+    // kn = (kn/d) d, d = r_i + r_j, 2 r_i at a wall (paper 2.4; dem/contact_forces.cpp)
+    const double kn = mat.kn_over_d * (c.j >= 0 ? ri + rj : 2.0 * ri);
     springs.push_back({c.i, c.j, c.nx, c.ny, ri, rj, kn, mat.ks_over_kn * kn});
   }
   const std::vector<double> mass(e->mass().begin(), e->mass().end()), inertia(e->inertia().begin(), e->inertia().end());
@@ -137,15 +196,17 @@ nlohmann::json cmd_modes(const Opts& o) {
   const auto cts = e->critical_time_step();
   // Bisection for the step at which the run grows, in [0.9, 1.1] x dt_exact.
   double lo = 0.9, hi = 1.1, ratio = 0;
-  const bool lo_grows = grows(kind, n, ks, lo * dt_exact, steps, ratio);
-  const bool hi_grows = grows(kind, n, ks, hi * dt_exact, steps, ratio);
+  const bool lo_grows = grows(pk, lo * dt_exact, steps, ratio);
+  const bool hi_grows = grows(pk, hi * dt_exact, steps, ratio);
   for (int it = 0; it < 22 && !lo_grows && hi_grows; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (grows(kind, n, ks, mid * dt_exact, steps, ratio) ? hi : lo) = mid;
+    (grows(pk, mid * dt_exact, steps, ratio) ? hi : lo) = mid;
   }
   nlohmann::json freqs = nlohmann::json::array();
   for (Eigen::Index i = 0; i < w.size(); ++i) freqs.push_back(w(i));
-  return {{"packing", kind}, {"disks", m}, {"bonds", springs.size()}, {"ks_over_kn", ks},
+  std::size_t wall_bonds = 0;
+  for (const Spring& sp : springs) wall_bonds += sp.j < 0;
+  return {{"packing", kind}, {"disks", m}, {"bonds", springs.size()}, {"wall_bonds", wall_bonds}, {"ks_over_kn", ks},
           {"kn_over_d", mat.kn_over_d}, {"radius", kR}, {"density", kRho}, {"mass0", mass[0]}, {"inertia0", inertia[0]},
           {"omega", freqs}, {"omega_max", w_max}, {"dt_exact", dt_exact},
           {"engine_dt_crit", cts.dt_crit}, {"engine_dt_current_contacts", cts.dt_current_contacts},
@@ -159,7 +220,9 @@ nlohmann::json cmd_leapfrog(const Opts& o) {
   nlohmann::json rows = nlohmann::json::array();
   double omega = 0;
   for (double f : o.list("fractions", {0.05, 0.3, 0.6, 0.9, 0.99})) {
-    auto e = build("pair", 2, 0.4);
+    Packing pair;
+    pair.kind = "pair";
+    auto e = build(pair);
     const double m = e->mass()[0], kn = material(0.4).kn_over_d * 2 * kR;
     omega = std::sqrt(2.0 * kn / m);  // normal mode of the pair: kn (1/m + 1/m) (equal masses)
     const double dt = f * 2.0 / omega;

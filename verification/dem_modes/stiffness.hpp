@@ -11,7 +11,7 @@
 namespace lbde::verification {
 
 struct Spring {
-  int i = -1, j = -1;  // j = -1: a wall (not used by the packings here)
+  int i = -1, j = -1;  // j = -1: a wall (the saved HET packing is bonded to its bottom and top walls)
   double nx = 1, ny = 0, ri = 0, rj = 0, kn = 0, ks = 0;
 };
 

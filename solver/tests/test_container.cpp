@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "coupling/container_boundary.hpp"
@@ -256,4 +257,54 @@ TEST(Container, SetReachesTheContainerKeysAndAFluidOnlyModelHasNoParticles) {
   EXPECT_EQ(model.solid_mask(), model.container()->mask().data());
   for (int s = 0; s < 3; ++s) model.step();
   EXPECT_GT(model.container()->torque(), 0.0);  // the fluid resists the clockwise wall: its torque on it is counter-clockwise
+}
+
+// A disk rotating inside a rotating container (a coupled model): the state saved after 40 steps and
+// loaded into another model continues with the same bits (the container's links come from the
+// scene; the solid mask of disks and container is rebuilt on load).
+TEST(Container, CoupledModelWithContainerRoundTripContinuesBitwise) {
+  const std::string extra = R"(
+[dem]
+kn_over_d = 1.0e4
+[[particles]]
+x = 5e-4
+y = 5e-4
+radius = 1.5e-4
+omega = 3.0
+motion = "imposed"
+[coupling]
+bounce_back = "bouzidi"
+)";
+  const scene::Scene sc = scene::load_scene_text(std::string(kScene) + extra, "test.toml", {"container.bounce_back=bouzidi"});
+  sim::Model a(sc);
+  ASSERT_NE(a.coupler(), nullptr);
+  ASSERT_NE(a.container(), nullptr);
+  for (int s = 0; s < 40; ++s) a.step();
+  std::stringstream state(std::ios::in | std::ios::out | std::ios::binary);
+  a.save_state(state);
+  sim::Model b(sc);
+  b.step();
+  b.load_state(state);
+  const auto same = [&] {
+    const int nx = a.fluid()->lattice().nx(), ny = a.fluid()->lattice().ny();
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = std::size_t(i) + std::size_t(nx) * j;
+        ASSERT_EQ(a.solid_mask()[c], b.solid_mask()[c]);
+        if (a.solid_mask()[c] >= 0) continue;
+        double p[9], q[9];
+        a.fluid()->populations(i, j, p);
+        b.fluid()->populations(i, j, q);
+        for (int k = 0; k < 9; ++k) ASSERT_EQ(p[k], q[k]) << i << " " << j << " " << k;
+      }
+  };
+  same();
+  for (int s = 0; s < 40; ++s) a.step(), b.step();
+  same();
+  EXPECT_EQ(a.container()->torque(), b.container()->torque());
+  EXPECT_NE(a.container()->torque(), 0.0);
+  // the disk's nodes are solid in the combined mask, the container's outside too
+  const int nx = a.fluid()->lattice().nx();
+  EXPECT_GE(a.solid_mask()[std::size_t(nx / 2) + std::size_t(nx) * (nx / 2)], 0);
+  EXPECT_GE(a.solid_mask()[0], 0);
 }

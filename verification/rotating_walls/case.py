@@ -238,7 +238,7 @@ def run_drum(case, exe, thr, variants, work, figs):
     for scheme, (label, errs, curves, _) in out.items():
         t, tq = curves[-1]
         ax.loglog(t[1:], np.maximum(tq[1:], 1e-6), "--" if scheme == "simple" else "-.", lw=1, label=f"{label}, R/h = {ns[-1]}")
-    ax.set_ylim(0.1, 20)
+    ax.set_ylim(0.05, 20)
     figures.label_axes(ax, "t nu / R^2 [-]", "|T| / (4 pi mu Omega R^2) [-]", ax.get_title())
     figs.append(("drum_torque.png", fig, "Drum spin-up: torque per unit depth on the impulsively rotated wall against "
                  "time, in 4 pi mu Omega R^2: the series sum exp(-j_n^2 t nu/R^2) and the solver at the finest R/h."))

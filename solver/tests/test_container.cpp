@@ -12,6 +12,8 @@
 #include <sstream>
 #include <tuple>
 
+#include <unistd.h>
+
 #include "coupling/container_boundary.hpp"
 #include "fluid_fixtures.hpp"
 #include "scene/scene.hpp"
@@ -211,7 +213,8 @@ omega = 2.0
 steps = 3
 )";
 std::string scene_file() {
-  const auto path = std::filesystem::temp_directory_path() / "lbde_container.toml";
+  // one file per process: test runs of two build trees (CI, a sanitizer build) may share the temp folder
+  const auto path = std::filesystem::temp_directory_path() / ("lbde_container_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(path) << kScene;
   return path.string();
 }

@@ -29,6 +29,8 @@ from . import thresholds as th
 
 ITERATION_FRACTION = 0.01  # ASME V&V 20 / Roy & Oberkampf: iteration error far below discretization error
 ROUNDOFF_PERTURBATION = 1e-14  # relative perturbation of the driving input of a round-off run (~45 ulp)
+DOUBLE_EPS = 2.220446049250313e-16  # IEEE 754 double machine epsilon (2^-52)
+TRANSIENT = "n/a: transient"  # iteration error of a transient figure: no iteration to a steady state
 
 
 def richardson(f_fine: float, f_medium: float, ratio: float, order: float) -> float:
@@ -70,14 +72,28 @@ class Budget:
     def __init__(self, fraction: float = ITERATION_FRACTION):
         self.fraction, self.rows = fraction, []
 
-    def add(self, figure: str, n, value: float, discretization: float, source: str, iteration: float,
-            roundoff: float | None = None, floor: float = 0.0, exact: bool = False) -> dict:
+    def add(self, figure: str, n, value: float, discretization: float, source: str, iteration: float | None,
+            roundoff: float | None = None, floor: float = 0.0, exact: bool = False,
+            double_floor: float | None = None) -> dict:
         """One figure: its value, its discretization error (and where it comes from), its estimated
         iteration error, its round-off floor (None: not measured) and the absolute floor of its
         iteration allowance (for figures exact in exact arithmetic). exact: the figure is a deviation
         from a value the scheme reproduces exactly (discretization error 0), so the figure itself is
         iteration error plus round-off: its iteration error is at most |figure| + round-off floor,
-        which replaces the estimate where smaller (the estimate itself sits at round-off there)."""
+        which replaces the estimate where smaller (the estimate itself sits at round-off there).
+        iteration None: a transient figure (no iteration to a steady state): the row says TRANSIENT
+        and the threshold leaves it out. double_floor: for a figure that is itself round-off (an
+        exact conservation, a symbol comparison), the double-precision floor it is compared with
+        (e.g. DOUBLE_EPS x the number of terms summed): the row shows figure / double floor."""
+        if iteration is None:
+            row = {"N": n, "figure": figure, "value": float(value), "discretization_error": float(discretization),
+                   "discretization from": source, "iteration_error": TRANSIENT,
+                   "roundoff_floor": None if roundoff is None else float(roundoff)}
+            if double_floor is not None:
+                row["double floor"] = float(double_floor)
+                row["figure / double floor"] = abs(float(value)) / double_floor
+            self.rows.append(row)
+            return row
         estimate = float(iteration)
         if exact:
             iteration = min(estimate, abs(value) + (roundoff or 0.0))
@@ -90,20 +106,31 @@ class Budget:
                "iteration allowance": allowance, "iteration / allowance": ratio,
                "iteration / discretization": iteration / abs(discretization) if discretization else None,
                "within budget": bool(ratio <= 1.0)}
+        if double_floor is not None:
+            row["double floor"] = float(double_floor)
+            row["figure / double floor"] = abs(float(value)) / double_floor
         self.rows.append(row)
         return row
 
     def variant(self, name: str = "Error budget of the judged figures",
-                perturbation: str = f"{ROUNDOFF_PERTURBATION:g}") -> dict:
-        return {"name": f"{name} (iteration allowance = max({self.fraction:g} x discretization error, floor); "
-                        "round-off floor = |figure - figure of a run with its driving input perturbed by "
-                        f"{perturbation} (relative), same steps|)", "rows": self.rows}
+                perturbation: str = f"{ROUNDOFF_PERTURBATION:g}", roundoff: str | None = None) -> dict:
+        """The table; roundoff: how this case's round-off floors were measured, where not by the
+        perturbed-input run the default text says."""
+        ro = roundoff or ("|figure - figure of a run with its driving input perturbed by "
+                          f"{perturbation} (relative), same steps|")
+        it = (f"iteration allowance = max({self.fraction:g} x discretization error, floor)" if self.steady_rows()
+              else f"iteration error {TRANSIENT}: no iteration to a steady state")
+        return {"name": f"{name} ({it}; round-off floor = {ro})", "rows": self.rows}
+
+    def steady_rows(self) -> list:
+        """The rows with an iteration error (not transient)."""
+        return [r for r in self.rows if r["iteration_error"] != TRANSIENT]
 
     def worst(self) -> float:
-        return max((r["iteration / allowance"] for r in self.rows), default=math.nan)
+        return max((r["iteration / allowance"] for r in self.steady_rows()), default=math.nan)
 
     def threshold(self) -> dict:
-        return th.at_most(f"error budget: max over {len(self.rows)} figures of iteration error / "
+        return th.at_most(f"error budget: max over {len(self.steady_rows())} figures of iteration error / "
                           f"max({self.fraction:g} x discretization error, floor)", self.worst(), 1.0)
 
     def roundoff_threshold(self) -> dict:

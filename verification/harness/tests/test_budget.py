@@ -68,3 +68,16 @@ def test_envelope_tail_estimate_bounds_an_oscillating_geometric_sequence():
     rem, rate = budget.envelope_tail_estimate(q)
     assert 0 < rate < 1 and rem >= abs(1.0 - q[-1])
     assert budget.envelope_tail_estimate(q[:5])[0] == math.inf  # fewer than three groups
+
+
+def test_transient_rows_say_so_and_stay_out_of_the_iteration_threshold():
+    b = budget.Budget()
+    row = b.add("dt error", 4, 1e-4, discretization=1e-4, source="analytic", iteration=None, roundoff=1e-14)
+    assert row["iteration_error"] == budget.TRANSIENT and not b.steady_rows()
+    assert "n/a: transient" in b.variant()["name"]
+    assert b.roundoff_threshold()["pass"]
+    row = b.add("conserved", 4, 3e-15, discretization=0.0, source="exact", iteration=None, double_floor=2.2e-15)
+    assert abs(row["figure / double floor"] - 3e-15 / 2.2e-15) < 1e-12
+    b.add("steady", 8, 1e-3, discretization=1e-3, source="analytic", iteration=2e-5)
+    t = b.threshold()
+    assert not t["pass"] and "over 1 figures" in t["name"] and abs(t["value"] - 2.0) < 1e-12

@@ -39,6 +39,11 @@ Thresholds (named constants below)
     least-squares observed order of the duration, peak-overlap and rebound errors >= ORDER_MIN = 1.9
     (velocity Verlet is second order; Hairer, Lubich & Wanner, Geometric Numerical
     Integration, 2nd ed. (2006), ch. I.1).
+    Error budget (harness/budget.py): each judged error at N = 100 and 1000 with its discretization
+    (time-step) error against the analytic reference, its iteration error "n/a: transient" and its
+    round-off floor: the run at onset phase 0.37, f = 0 repeated with kn/d x (1 + 1e-14) (the same
+    dimensionless impact: t_c and dt scale with it), |error - error of that run|; round-off <= 1 %
+    of the discretization error.
 """
 import math
 import sys
@@ -48,7 +53,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, dem, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -68,7 +73,7 @@ LIMIT_N1000 = 1e-3   # relative error at dt = t_c / 1000 (acceptance criterion)
 ORDER_MIN = 1.9      # velocity Verlet: second order (Hairer, Lubich & Wanner 2006)
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Head-on elastic impact with the linear normal spring Fn = kn delta (paper "
@@ -107,14 +112,16 @@ def analytic(cfg, convention, kn_over_d):
     return math.pi * math.sqrt(m_eff / kn), V * math.sqrt(m_eff / kn), m_eff, kn  # t_c, v sqrt(m*/kn)
 
 
-def one_run(case, cfg, convention, n, phase, shift, kn_over_d):
+def one_run(case, cfg, convention, n, phase, shift, kn_over_d, tag=""):
+    """One impact; tag (a round-off run): kn/d passed to the solver too, out folder suffixed."""
     _, wall, fr, frho = CONFIGS[cfg]
     t_c, dmax, _, _ = analytic(cfg, convention, kn_over_d)
-    out = case.work / f"{cfg}_{convention}" / f"N{n}_phase{phase}_shift{shift}"
+    out = case.work / f"{cfg}_{convention}" / f"N{n}_phase{phase}_shift{shift}{tag}"
     im = dem.normal_impact(case.lbde, SCENE_WALL if wall else SCENE_PAIR, out, wall, R, V, t_c / (n - shift),
                               phase, n,
                               r1=0.0 if wall else fr * R, rho1=None if wall else frho * RHO, x0=X0,
-                              sets={"dem.mass_convention": convention}, free_steps=FREE_STEPS,
+                              sets={"dem.mass_convention": convention,
+                                    **({"dem.kn_over_d": kn_over_d} if tag else {})}, free_steps=FREE_STEPS,
                               after_steps=AFTER_STEPS)
     errs = {"duration": abs(im.duration / t_c - 1.0), "overlap": abs(im.max_overlap / dmax - 1.0),
             "rebound": abs(im.velocity_ratio - 1.0)}
@@ -129,6 +136,7 @@ def body(case):
     assert runner.read_scene(SCENE_WALL)["dem"]["kn_over_d"] == kn_over_d
     variants, thr, conv_series, runs_all = [], [], [], []
     energy_plot, overlap_plot = {}, {}
+    bud, eps = budget.Budget(), budget.ROUNDOFF_PERTURBATION
     for convention in CONVENTIONS[case.mode]:
         for cfg, (label, *_rest) in CONFIGS.items():
             worst = {q: [] for q in ("duration", "overlap", "rebound", "energy_dev")}
@@ -138,6 +146,10 @@ def body(case):
                 for phase, shift in ((p, f) for p in PHASES for f in END_SHIFTS):
                     im, errs = one_run(case, cfg, convention, n, phase, shift, kn_over_d)
                     per_phase.append(errs)
+                    if n in (100, 1000) and phase == PHASES[1] and shift == 0.0:  # round-off run
+                        _, ro_errs = one_run(case, cfg, convention, n, phase, shift, kn_over_d * (1.0 + eps),
+                                             tag="_roundoff")
+                        roundoff = {q: abs(ro_errs[q] - errs[q]) for q in ("duration", "overlap", "rebound")}
                     runs_all.append(im.run)
                     if convention == "disk" and phase == PHASES[1] and shift == 0.0:
                         if cfg == "pair":
@@ -146,6 +158,11 @@ def body(case):
                 runs.append(im.run)
                 for q in worst:
                     worst[q].append(max(e[q] for e in per_phase))
+                if n in (100, 1000):
+                    for q, qname in (("duration", "contact duration"), ("overlap", "peak overlap"),
+                                     ("rebound", "rebound ratio")):
+                        bud.add(f"{label}, {convention} convention: {qname} relative error", n, worst[q][-1],
+                                worst[q][-1], "analytic (linear spring)", None, roundoff[q])
             name = f"{label}, {convention} convention"
             orders = {q: analysis.pair_orders(N_SWEEP, worst[q]) for q in ("duration", "overlap", "rebound")}
             err_max = [max(worst["duration"][k], worst["overlap"][k], worst["rebound"][k])
@@ -168,6 +185,9 @@ def body(case):
             for q, qname in (("duration", "duration"), ("overlap", "peak overlap"), ("rebound", "rebound ratio")):
                 conv_series.append({"label": f"{cfg} {convention}: {qname}", "N": N_SWEEP, "error": worst[q],
                                     "order": analysis.observed_order(N_SWEEP, worst[q])})
+    thr.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"|error - error of the run at onset phase {PHASES[1]}, f = 0 with kn/d x "
+                                         f"(1 + {eps:g})| (same dimensionless impact)"))
     case.add_figure("convergence.png", figures.convergence_figure(
         conv_series, xlabel="N = t_c / dt [-]", ylabel="relative error |measured/analytic - 1| [-]",
         guide_order=2.0, title="Elastic impact: error against time step (worst phase)"),

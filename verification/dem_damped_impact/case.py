@@ -39,6 +39,11 @@ Thresholds (named constants below), worst over e = 0.2 ... 0.9
     least-squares observed order of the restitution error over N = 50 ... 1000 >= ORDER_MIN = 1.9
     (velocity Verlet with a second-order velocity estimate in the dashpot; the coarsest, forced
     steps are left out of the fit).
+    Error budget (harness/budget.py): the four judged worst-over-e errors of each configuration with
+    their discretization (time-step) error against the analytic spring-dashpot, iteration error
+    "n/a: transient" and round-off floor: the run of the worst e at onset phase 0.37, f = 0 repeated
+    with kn/d x (1 + 1e-14) (the same dimensionless impact), |error - error of that run|; round-off
+    <= 1 % of the discretization error.
 
 Status
     The restitution criterion fails for strong damping (e <= 0.3) once the contact end is not
@@ -54,7 +59,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, dem, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -76,7 +81,7 @@ ORDER_MIN = 1.9      # second-order scheme (velocity Verlet, Hairer, Lubich & Wa
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
 # Rows of one N are told apart by e (row_id); the default tolerances otherwise.
-BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("e",))
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("e", "figure"))
 
 REFERENCE = {
     "description": "Head-on impact with the linear spring-dashpot F = kn delta + c d(delta)/dt, "
@@ -124,10 +129,23 @@ def body(case):
     variants, thr, runs_all, forced = [], [], [], []
     curves = {}    # (cfg, convention, e) -> error lists over N_SWEEP
     ratio_at = {}  # (cfg, convention, e, N) -> measured rebound ratio at the onset phase 0.37
+    bud, eps = budget.Budget(), budget.ROUNDOFF_PERTURBATION
+
+    def impact(cfg, convention, e, n, phase, shift, kn, tag=""):
+        """One impact (tag: a round-off run, kn/d passed to the solver); (Impact, t_c)."""
+        _, wall, fr, frho = CONFIGS[cfg]
+        t_c, _, _ = analytic(cfg, convention, kn, e)
+        out = case.work / f"{cfg}_{convention}" / f"e{e}_N{n}_phase{phase}_shift{shift}{tag}"
+        return dem.normal_impact(
+            case.lbde, SCENE_WALL if wall else SCENE_PAIR, out, wall, R, V, t_c / (n - shift), phase, n,
+            r1=0.0 if wall else fr * R, rho1=None if wall else frho * RHO, x0=X0,
+            sets={"dem.mass_convention": convention, "dem.restitution": e,
+                  **({"dem.kn_over_d": kn} if tag else {})}, force_if_refused=True), t_c
     for convention in CONVENTIONS[case.mode]:
         for cfg, (label, wall, fr, frho) in CONFIGS.items():
             rows = []
             worst = {"e100": 0.0, "e1000": 0.0, "d100": 0.0, "d1000": 0.0, "order": math.inf}
+            worst_e = {}  # key of worst -> the e it comes from
             for e in RESTITUTIONS:
                 t_c, _, _ = analytic(cfg, convention, kn_over_d, e)
                 err_e, err_d, err_q, runs, flags = [], [], [], [], []
@@ -165,16 +183,28 @@ def body(case):
                                                 err_duration=err_d[k], order_duration=orders_d[k],
                                                 err_dissipated_vs_1_minus_e2=err_q[k], forced_dt=flags[k]))
                 i100, i1000 = N_SWEEP.index(100), N_SWEEP.index(1000)
-                worst["e100"] = max(worst["e100"], err_e[i100])
-                worst["e1000"] = max(worst["e1000"], err_e[i1000])
-                worst["d100"] = max(worst["d100"], err_d[i100])
-                worst["d1000"] = max(worst["d1000"], err_d[i1000])
+                for key, v in (("e100", err_e[i100]), ("e1000", err_e[i1000]), ("d100", err_d[i100]),
+                               ("d1000", err_d[i1000])):
+                    if v >= worst[key]:
+                        worst_e[key] = e
+                    worst[key] = max(worst[key], v)
                 fit = [err_e[N_SWEEP.index(n)] for n in N_ORDER_FIT]
                 worst["order"] = min(worst["order"], analysis.observed_order(N_ORDER_FIT, fit))
                 curves[(cfg, convention, e)] = {"err_e": err_e, "err_d": err_d, "err_q": err_q}
             name = f"{label}, {convention} convention"
             variants.append({"name": name + " (error = |e_measured/e - 1|, worst onset phase and end shift)",
                              "rows": rows})
+            for key, n, what in (("e100", 100, "|e_meas/e - 1|"), ("e1000", 1000, "|e_meas/e - 1|"),
+                                 ("d100", 100, "|duration/t_c - 1|"), ("d1000", 1000, "|duration/t_c - 1|")):
+                e = worst_e[key]  # round-off: that e's run at phase 0.37, f = 0, with kn/d x (1 + eps)
+                runs_ro = [impact(cfg, convention, e, n, 0.37, 0.0, k, tag) for k, tag in
+                           ((kn_over_d, ""), (kn_over_d * (1.0 + eps), "_roundoff"))]
+                if what.startswith("|e"):
+                    ro = abs(runs_ro[1][0].velocity_ratio - runs_ro[0][0].velocity_ratio) / e
+                else:
+                    ro = abs(runs_ro[1][0].duration / runs_ro[1][1] - runs_ro[0][0].duration / runs_ro[0][1])
+                bud.add(f"{name}: worst over e of {what} (worst at e = {e:g})", n, worst[key], worst[key],
+                        "analytic (linear spring-dashpot)", None, ro)
             thr += [th.at_most(f"{name}: worst over e of |e_meas/e - 1| at N = 100", worst["e100"], LIMIT_N100),
                     th.at_most(f"{name}: worst over e of |e_meas/e - 1| at N = 1000", worst["e1000"], LIMIT_N1000),
                     th.at_most(f"{name}: worst over e of |duration/t_c - 1| at N = 100", worst["d100"], LIMIT_N100),
@@ -182,6 +212,9 @@ def body(case):
                                LIMIT_N1000),
                     th.at_least(f"{name}: smallest over e of the LSQ order of the restitution error, "
                                 f"N = {N_ORDER_FIT[0]}..{N_ORDER_FIT[-1]}", worst["order"], ORDER_MIN)]
+    thr.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"|error - error of the worst e's run at onset phase 0.37, f = 0 with "
+                                         f"kn/d x (1 + {eps:g})| (same dimensionless impact)"))
     # e measured against e requested, for three steps (disk convention)
     fig, axes = figures.plt.subplots(1, 2, figsize=(11.0, 4.3))
     ax = axes[0]

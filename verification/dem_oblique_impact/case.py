@@ -41,6 +41,11 @@ Thresholds (named constants below)
     over every incident angle in gross sliding (tan theta >= tan theta_c, theta_c the rigid-body
     transition): |v_t'/v_t'_ref - 1|, |omega'/omega'_ref - 1|, |theta'/theta'_ref - 1|
     <= LIMIT_SLIDING = 1e-2 (acceptance criterion), and |v_n'/(e v_n) - 1| <= LIMIT_SLIDING.
+    Error budget (harness/budget.py): each judged worst relative error with its discretization
+    (time-step) error against the rigid-body result (exact for the model in gross sliding), its
+    iteration error "n/a: transient" and its round-off floor: the run of the worst angle at f = 0
+    repeated with the incident velocity x (1 + 1e-14) (the same dimensionless impact),
+    |error - error of that run|; round-off <= 1 % of the discretization error.
 """
 import math
 import sys
@@ -50,7 +55,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, dem, figures, report, runner  # noqa: E402
+from harness import Case, budget, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -73,7 +78,7 @@ LIMIT_SLIDING = 1e-2   # gross sliding: rigid-body impulse result within 1 % (ac
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
 # Rows of one N are told apart by theta_deg (row_id); the default tolerances otherwise.
-BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("theta_deg",))
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("theta_deg", "figure"))
 
 REFERENCE = {
     "description": "Oblique impact of a free disk on a wall at constant speed V and incident angle theta: "
@@ -111,6 +116,7 @@ def body(case):
     kn_over_d = scene["dem"]["kn_over_d"]
     kn = kn_over_d * 2.0 * R                          # wall contact: kn = (kn/d) 2r
     variants, thr, runs_all, data = [], [], [], {}
+    bud, eps = budget.Budget(), budget.ROUNDOFF_PERTURBATION
     for convention in CONVENTIONS[case.mode]:
         m, inertia = dem.mass_properties(convention, R, RHO)
         k = inertia / (m * R * R)                    # k = I / (m r^2)
@@ -123,6 +129,23 @@ def body(case):
             for n in N_STEP[case.mode]:
                 rows, meas = [], []
                 worst = {"vt": 0.0, "w": 0.0, "angle": 0.0, "vn": 0.0}
+                worst_at = {}  # q -> the angle of its worst error
+
+                def errors(a, f, scale=1.0, tag=""):
+                    """Relative errors of one run; scale: incident velocity x scale (a round-off run)."""
+                    th_ = math.radians(a)
+                    vn, vt = V * scale * math.cos(th_), V * scale * math.sin(th_)
+                    rvt, rvn, rw, _ = (x * scale for x in rigid_body(a, mu, e, k))
+                    rangle = math.degrees(math.atan2(rvt, rvn))
+                    im = dem.normal_impact(case.lbde, SCENE, case.work / f"{key}_{convention}_N{n}" /
+                                           f"theta{a}_shift{f}{tag}", True, R, vn, t_cd / (n - f), PHASE, n,
+                                           sets={"dem.mass_convention": convention, "dem.friction_deg": phi,
+                                                 "dem.restitution": e, "particles.0.velocity": [vt, -vn]})
+                    vt1, vn1, w1 = float(im.last["vx"][0]), float(im.last["vy"][0]), float(im.last["omega"][0])
+                    angle = math.degrees(math.atan2(vt1, vn1))
+                    return {"vt": abs(vt1 / rvt - 1.0), "w": abs(w1 / rw - 1.0), "angle": abs(angle / rangle - 1.0),
+                            "vn": abs(vn1 / rvn - 1.0)}
+
                 for a in ANGLES_DEG:
                     th_ = math.radians(a)
                     vn, vt = V * math.cos(th_), V * math.sin(th_)
@@ -149,6 +172,8 @@ def body(case):
                     in_sliding = math.tan(th_) >= math.tan(math.radians(theta_c))
                     if in_sliding:
                         for q in worst:
+                            if err[q] >= worst[q]:
+                                worst_at[q] = a
                             worst[q] = max(worst[q], err[q])
                     meas.append({"theta": a, "vt": vt1, "vn": vn1, "w": w1, "angle": angle, "sliding": in_sliding,
                                  "cp": vt1 + R * w1})
@@ -168,7 +193,15 @@ def body(case):
                     thr.append(th.at_most(f"{name}: gross sliding ({n_slide} angles >= {theta_c:.1f} deg), worst "
                                           f"relative error of {qname}", worst[q] if n_slide else None,
                                           LIMIT_SLIDING))
+                    if n_slide:
+                        a = worst_at[q]  # round-off: that angle's run at f = 0 with the velocity x (1 + eps)
+                        ro = abs(errors(a, 0.0, 1.0 + eps, "_roundoff")[q] - errors(a, 0.0)[q])
+                        bud.add(f"{name}: gross sliding, worst relative error of {qname} (at theta = {a} deg)", n,
+                                worst[q], worst[q], "rigid-body impulse (exact in gross sliding)", None, ro)
                 data[(key, convention, n)] = (meas, mu, e, k, theta_c)
+    thr.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"|error - error of the worst angle's run at f = 0 with the incident velocity x "
+                                         f"(1 + {eps:g})| (same dimensionless impact)"))
     th_fine = np.linspace(0.0, 89.0, 400)
     for key, (label, phi, e) in VARIANTS.items():
         meas, mu, e, k, theta_c = data[(key, "disk", N_STEP[case.mode][0])]

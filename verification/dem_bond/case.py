@@ -46,6 +46,12 @@ Thresholds (named constants below)
     R, L  bonds never increase (R: 0 after the break; L: 2 at every step), the later contact
           happened (contacts), and the disk rebounds elastically: |v_out / v_in - 1| <=
           REBOUND_LIMIT.
+    Error budget (harness/budget.py): the worst T and S failure-force errors (load-step resolution
+    against the strength), the R and L rebound errors (time step, against the elastic rebound),
+    each with iteration error "n/a: transient" and its round-off floor: the worst test repeated
+    with kn/d x (1 + 1e-14) (the same dimensionless test), |figure - figure of that run|, <= 1 % of
+    the discretization error; the exact figures (post-failure friction, force after the failure)
+    are round-off themselves and stand beside the double-precision floor.
 """
 import math
 import sys
@@ -55,7 +61,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, dem, figures, report, runner  # noqa: E402
+from harness import Case, budget, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -72,7 +78,7 @@ FRICTIONAL_ROUNDOFF = 1e-9  # |Fs|/(Fn tan Phi) - 1 after a shear failure (a lef
 REBOUND_LIMIT = 1e-2        # elastic rebound at dt = t_c/200 (dem_impact: error < 1e-6 there); a bond gives <= 0
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Cohesive-frictional contact law of the paper: a bonded pair fails in tension when "
@@ -121,7 +127,7 @@ def forces_at(case, scene, tag, sets, step):
     return -float(pf["fx"][0]), float(pf["fy"][0]), int(pf["bonds"][0]), float(pf["torque"][0])
 
 
-def test_tension(case, kn_over_d, c, r1):
+def test_tension(case, kn_over_d, c, r1, ro=""):
     d = R0 + r1
     kn, cn = kn_over_d * d, -c * d                  # kn = (kn/d) d, Cn = (Cn/d) d (paper 2.1, 2.4)
     dt = runner.read_scene(SCENE_T)["dem"]["dt"]
@@ -131,7 +137,9 @@ def test_tension(case, kn_over_d, c, r1):
     steps = int(n_cross) + 200
     sets = {"dem.cn_over_d": -c, "dem.cs_over_d": c, "particles.1.radius": r1,
             "particles.1.x": X0 + d - delta_init, "particles.1.velocity": [v, 0.0], "run.steps": steps}
-    tag = f"T_c{c}_r{r1 / R0:g}"
+    if ro:  # a round-off run (harness/budget.py): kn/d passed to the solver, its own folder
+        sets["dem.kn_over_d"] = kn_over_d
+    tag = f"T_c{c}_r{r1 / R0:g}{ro}"
     run_ = dem.run(case.lbde, SCENE_T, case.work / tag / "full", sets)
     kb = failure_step(run_)
     ps = dem.particle_series(run_)
@@ -140,7 +148,7 @@ def test_tension(case, kn_over_d, c, r1):
     fn_after, fs_after, bonds_after, _ = forces_at(case, SCENE_T, tag, sets, kb)
     fn_trial = kn * delta[kb]                       # Fn = kn delta, the value the criterion saw at k_b
     fin = run_.summary["dem_final"]
-    return {"label": f"C/d = {c} N/m, r_1/r_0 = {r1 / R0:g}", "c": c, "cn": cn, "kn": kn, "kb": kb,
+    return {"label": f"C/d = {c} N/m, r_1/r_0 = {r1 / R0:g}", "c": c, "r1": r1, "cn": cn, "kn": kn, "kb": kb,
             "fn_before": fn_before, "fn_trial": fn_trial, "fn_after": fn_after, "fs_after": fs_after,
             "bracket": bool(fn_before >= cn > fn_trial and bonds_before == 1 and bonds_after == 0),
             "rel": abs(fn_before / cn - 1.0), "tensile": fin["bonds_broken_tensile"],
@@ -149,7 +157,7 @@ def test_tension(case, kn_over_d, c, r1):
             "delta_after_m": delta[kb]}
 
 
-def test_shear(case, kn_over_d, ks_over_kn, mu, c, level):
+def test_shear(case, kn_over_d, ks_over_kn, mu, c, level, ro=""):
     d = 2.0 * R0
     kn = kn_over_d * d                              # kn = (kn/d) d
     ks = ks_over_kn * kn                            # ks = (ks/kn) kn
@@ -164,7 +172,9 @@ def test_shear(case, kn_over_d, ks_over_kn, mu, c, level):
     steps = int(2.0 * n_fail) + 200
     sets = {"dem.cn_over_d": -c, "dem.cs_over_d": c, "particles.1.x": X0 + d - fn0 / kn,
             "particles.1.omega": omega, "particles.1.velocity": [v_sep, 0.0], "run.steps": steps}
-    tag = f"S_c{c}_{level}"
+    if ro:  # a round-off run (harness/budget.py): kn/d passed to the solver, its own folder
+        sets["dem.kn_over_d"] = kn_over_d
+    tag = f"S_c{c}_{level}{ro}"
     run_ = dem.run(case.lbde, SCENE_S, case.work / tag / "full", sets)
     kb = failure_step(run_)
     ps, ts = dem.particle_series(run_), dem.timeseries(run_)
@@ -217,7 +227,7 @@ def rebound_error(ratio):
     return abs(ratio - 1.0) if ratio is not None else None
 
 
-def test_rebond(case, kn_over_d):
+def test_rebond(case, kn_over_d, ro=""):
     sc = runner.read_scene(SCENE_R)
     p0, p1 = sc["particles"][0], sc["particles"][1]
     r, d = p1["radius"], p0["radius"] + p1["radius"]
@@ -231,8 +241,9 @@ def test_rebond(case, kn_over_d):
     free_path = v1 * 400 * dt                       # ~400 steps from the break to the wall
     steps = int(2 * 400 + 4 * N_IMPACT + 2 * N_IMPACT) + 200
     xw = p1["x"] + r + free_path
-    sets = {"dem.dt": dt, "particles.1.velocity": [v0, 0.0], "walls.0.point": [xw, 0.0], "run.steps": steps}
-    run_ = dem.run(case.lbde, SCENE_R, case.work / "R" / "full", sets)
+    sets = {"dem.dt": dt, "particles.1.velocity": [v0, 0.0], "walls.0.point": [xw, 0.0], "run.steps": steps,
+            **({"dem.kn_over_d": kn_over_d} if ro else {})}  # ro: a round-off run (harness/budget.py)
+    run_ = dem.run(case.lbde, SCENE_R, case.work / f"R{ro}" / "full", sets)
     ts, ps = dem.timeseries(run_), dem.particle_series(run_)
     kb = failure_step(run_)
     delta = d - (ps["x"][:, 1] - ps["x"][:, 0])
@@ -248,7 +259,7 @@ def test_rebond(case, kn_over_d):
             "wall_gap": wall_gap, "ke_after_over_expected": ke_after, "run": run_, "e_fail": e_fail, "dt": dt}
 
 
-def test_later(case, kn_over_d):
+def test_later(case, kn_over_d, ro=""):
     sc = runner.read_scene(SCENE_L)
     pts = sc["particles"]
     r = pts[5]["radius"]
@@ -261,8 +272,9 @@ def test_later(case, kn_over_d):
     dt = t_c / N_IMPACT
     gap = pts[5]["x"] - pts[4]["x"] - d
     steps = int(gap / (v * dt)) + 3 * N_IMPACT
-    sets = {"dem.dt": dt, "particles.5.velocity": [-v, 0.0], "run.steps": steps}
-    run_ = dem.run(case.lbde, SCENE_L, case.work / "L" / "full", sets)
+    sets = {"dem.dt": dt, "particles.5.velocity": [-v, 0.0], "run.steps": steps,
+            **({"dem.kn_over_d": kn_over_d} if ro else {})}  # ro: a round-off run (harness/budget.py)
+    run_ = dem.run(case.lbde, SCENE_L, case.work / f"L{ro}" / "full", sets)
     ts, ps = dem.timeseries(run_), dem.particle_series(run_)
     delta = d - (ps["x"][:, 5] - ps["x"][:, 4])
     ratio, k_on = rebound_ratio(ps["vx"][:, 5], delta > 0.0, 0)
@@ -367,6 +379,32 @@ def body(case):
                             gap_B_m=lt["gaps"]["B"], gap_C_m=lt["gaps"]["C"], bond_tolerance_m=lt["tol"])
     variants.append({"name": "R and L: bonds made only at the start, never again (error = |v_out/v_in - 1|)",
                      "rows": [row_r, row_l]})
+
+    # ---- error budget (harness/budget.py): transient runs; round-off from kn/d x (1 + eps) ----------
+    bud, eps, kn_ro = budget.Budget(), budget.ROUNDOFF_PERTURBATION, kn_over_d * (1.0 + budget.ROUNDOFF_PERTURBATION)
+    wt = max(tens, key=lambda t: t["rel"])
+    wt_ro = test_tension(case, kn_ro, wt["c"], wt["r1"], ro="_roundoff")
+    bud.add(f"T: worst |Fn(k_b - 1)/Cn - 1| ({wt['label']}, k_b = {wt['kb']})", None, wt["rel"], wt["rel"],
+            "Cn (load-step resolution)", None, abs(wt_ro["rel"] - wt["rel"]))
+    ws = max(shear, key=lambda q: q["rel"])
+    ws_ro = test_shear(case, kn_ro, ks_over_kn, mu, ws["c"], ws["level"], ro="_roundoff")
+    bud.add(f"S: worst | |Fs(k_b - 1)|/(Fn tan Phi + Cs) - 1 | ({ws['label']}, k_b = {ws['kb']})", None, ws["rel"], ws["rel"],
+            "Fn tan Phi + Cs (load-step resolution)", None, abs(ws_ro["rel"] - ws["rel"]))
+    fd = max(s_["frictional_dev"] for s_ in comp)
+    bud.add("S, compression: worst | |Fs|/(Fn tan Phi) - 1 | after the failure", None, fd, 0.0,
+            "exact: |Fs| = Fn tan Phi (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+    f_after = max(abs(t["fn_after"]) + abs(t["fs_after"]) for t in tens)
+    bud.add("T: worst |force| just after the failure [N]", None, f_after, 0.0,
+            "exact: 0 (no bond, disks apart)", None, double_floor=budget.DOUBLE_EPS * max(abs(t["cn"]) for t in tens))
+    for tag, res, fn in (("R", rb, test_rebond), ("L", lt, test_later)):
+        e0 = rebound_error(res["ratio"])
+        e1 = rebound_error(fn(case, kn_ro, ro="_roundoff")["ratio"])
+        bud.add(f"{tag}: |v_out/v_in - 1|", N_IMPACT, as_error(res["ratio"]), as_error(res["ratio"]),
+                "analytic (elastic rebound, dt = t_c/200)", None,
+                abs(e1 - e0) if e0 is not None and e1 is not None else None)
+    thr.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"|figure - figure of the run with kn/d x (1 + {eps:g})| (same dimensionless "
+                                         "test); double floor: IEEE double eps x the figure's scale"))
 
     # ---- figures -------------------------------------------------------------------------------
     fig, ax = figures._new("T: normal force of a bonded pair pulled apart")

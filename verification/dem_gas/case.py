@@ -34,6 +34,12 @@ Thresholds (named constants below)
     energy drift at dt = t_c / N_REF after the run <= DRIFT_LIMIT (gate: 1e4 steps; full: 1e5);
     LSQ order of the drift against N >= ORDER_MIN (a second-order scheme; see the docstring of
     ORDER_MIN); momentum and angular momentum errors <= MOMENTUM_LIMIT = 1e-12 (round-off).
+    Error budget (harness/budget.py): the judged drift at N_REF with its discretization (time-step)
+    error against exact conservation, iteration error "n/a: transient" and the change of the drift
+    when the run is repeated with kn/d x (1 + 1e-14) (dt scaled to keep t_c/dt): for a gas of
+    1000 disks this is the sensitivity of a chaotic trajectory to a round-off-sized change, an
+    upper bound of the round-off floor of the drift (not judged); the momentum figures are exact
+    conservation, i.e. round-off themselves, and stand beside the double-precision floor.
 """
 import math
 import sys
@@ -43,7 +49,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, dem, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -71,7 +77,7 @@ MOMENTUM_LIMIT = 1e-12  # relative, round-off only
 # contacts and observed order move by a few percent without any regression: 5 % relative. The free
 # gas's momentum and angular momentum are conserved to round-off: their thresholds keep the
 # round-off floor (10 % of the 1e-12 limit).
-BASELINE = bl.Policy(path=HERE / "baseline.json", rel=0.05,
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",), rel=0.05,
                      why="Chaotic gas: 5 % relative; exact conservation figures: 10 % of their "
                          "round-off limits (harness/baseline.py).")
 
@@ -138,6 +144,18 @@ def body(case):
                       drift[ns.index(N_REF)], DRIFT_LIMIT),
            th.at_least(f"LSQ observed order of the drift after {steps} steps, N = {ns[0]}..{ns[-1]}", order, ORDER_MIN)]
 
+    # error budget (harness/budget.py): the run at N_REF repeated with kn/d x (1 + eps), t_c/dt kept
+    eps = budget.ROUNDOFF_PERTURBATION
+    r_ro = dem.run(case.lbde, SCENE_BOX, case.work / f"box_N{N_REF}_roundoff",
+                   {"dem.particles_csv": str(case.work / "gas_box.csv"), "dem.dt": t_c / math.sqrt(1.0 + eps) / N_REF,
+                    "dem.kn_over_d": box_dem["kn_over_d"] * (1.0 + eps), "run.steps": steps})
+    ts_ro = dem.timeseries(r_ro)
+    e_ro = ts_ro["dem_kinetic"] + ts_ro["dem_elastic"]
+    bud = budget.Budget()
+    d_ref = drift[ns.index(N_REF)]
+    bud.add(f"walled box: energy drift after {steps} steps", N_REF, d_ref, d_ref,
+            "exact conservation (time-step error)", None, abs(abs(e_ro[-1] - e_ro[0]) / e_ro[0] - d_ref))
+
     # ---- free gas: momentum and angular momentum ---------------------------------------------
     make_gas(case.work / "gas_free.csv", size, DRIFT)
     free = dem.run(case.lbde, SCENE_FREE, case.work / "free",
@@ -160,6 +178,12 @@ def body(case):
                        MOMENTUM_LIMIT),
             th.at_most(f"free gas: max_t |L(t) - L(0)| / sum m|r||v| over {FREE_STEPS} steps", float(l_err.max()),
                        MOMENTUM_LIMIT)]
+    for what, err in (("linear momentum max_t |P(t) - P(0)| / sum m|v|", p_err),
+                      ("angular momentum max_t |L(t) - L(0)| / sum m|r||v|", l_err)):
+        bud.add(f"free gas: {what}", N_REF, float(err.max()), 0.0,
+                "exact conservation (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+    variants.append(bud.variant(roundoff=f"|drift - drift of the run with kn/d x (1 + {eps:g}), t_c/dt kept| "
+                                         "(chaotic gas: an upper bound); double floor: IEEE double eps"))
     variants.append({"name": "free gas (no walls): momentum and angular momentum", "rows": [
         report.make_row(N_REF, float(p_err.max()), None, free, quantity="linear momentum",
                         P0_kg_m_per_s=float(np.hypot(px[0], py[0])), scale=float(p_scale), mean_contacts=collisions),

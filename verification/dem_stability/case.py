@@ -28,6 +28,11 @@ Tests
 
 Thresholds (named constants below): all counts must be complete (equal_to), the bound ratio
 dt_crit / (2/w) <= 1, kinetic energy of the stable forced runs <= KINETIC_BOUND x the initial one.
+Error budget (harness/budget.py): the counts are exact outcomes (no numerical error to budget); the
+two numeric figures have no discretization error (the bound is a closed form; the stable runs' kinetic
+energy is bounded by the initial one by Verlet's discrete invariant, exactly): the bound ratio's
+round-off floor is |ratio - ratio of a zero-step run with kn/d x (1 + 1e-14)| (the ratio does not
+depend on kn), and max E_kin / E_kin(0) - 1 is itself round-off, beside the double floor.
 """
 import json
 import math
@@ -39,7 +44,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, dem, figures, report, runner  # noqa: E402
+from harness import Case, budget, dem, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -61,7 +66,7 @@ KINETIC_BOUND = 1.0 + 1e-9   # stable Verlet on a spring started at zero elongat
 # Runs forced above the stable step grow exponentially: where they stop and how much energy they
 # reach amplify round-off, so the forced runs' rows get 5 %; counts and the other figures are exact
 # or deterministic (default).
-BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[("B, C: forced runs*", bl.Tol(rel=0.05))],
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",), rules=[("B, C: forced runs*", bl.Tol(rel=0.05))],
                      why="Forced (diverging) runs: 5 %; counts exact; the rest default.")
 
 REFERENCE = {
@@ -219,7 +224,20 @@ def body(case):
                     len(refusals) + len(forced)),
     ]
 
+    # error budget (harness/budget.py): exact figures; the bound ratio with kn/d x (1 + eps)
+    eps = budget.ROUNDOFF_PERTURBATION
+    kn_ro = pair["dem"]["kn_over_d"] * (1.0 + eps)
+    _, crit_ro = allowed(case, SCENE_PAIR, "pair_roundoff", {"dem.kn_over_d": kn_ro})
+    ratio, ratio_ro = crit_pair / dt_limit, crit_ro / (dt_limit / math.sqrt(1.0 + eps))  # 2/w ~ kn^-1/2
+    bud = budget.Budget()
+    bud.add("A: engine bound for one spring, dt_crit / (2/w)", None, ratio, 0.0,
+            "exact: closed-form bound (no discretization)", "n/a: closed form", abs(ratio_ro - ratio))
+    k_max = max(f["kinetic_max_over_initial"] for f in stable)
+    bud.add("B: max kinetic energy / initial - 1 of the stable forced runs", STEPS_PAIR, k_max - 1.0, 0.0,
+            "exact: <= 0 by the discrete invariant (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+
     variants = [
+        bud.variant(roundoff=f"|figure - figure with kn/d x (1 + {eps:g})|; double floor: IEEE double eps"),
         {"name": "A: refusal of a DE step above dem.safety x dt_crit (N column = expected exit status)",
          "rows": [report.make_row(r["expected_exit"], float(r["exit"] != r["expected_exit"]), None, None,
                                   test=r["test"], dt_s=r["dt_s"], exit=r["exit"],

@@ -82,12 +82,12 @@ class Budget:
         iteration error plus round-off: its iteration error is at most |figure| + round-off floor,
         which replaces the estimate where smaller (the estimate itself sits at round-off there).
         iteration None: a transient figure (no iteration to a steady state): the row says TRANSIENT
-        and the threshold leaves it out. double_floor: for a figure that is itself round-off (an
+        and the threshold leaves it out; a string: the same with that reason ("n/a: closed form"). double_floor: for a figure that is itself round-off (an
         exact conservation, a symbol comparison), the double-precision floor it is compared with
         (e.g. DOUBLE_EPS x the number of terms summed): the row shows figure / double floor."""
-        if iteration is None:
+        if iteration is None or isinstance(iteration, str):
             row = {"N": n, "figure": figure, "value": float(value), "discretization_error": float(discretization),
-                   "discretization from": source, "iteration_error": TRANSIENT,
+                   "discretization from": source, "iteration_error": iteration or TRANSIENT,
                    "roundoff_floor": None if roundoff is None else float(roundoff)}
             if double_floor is not None:
                 row["double floor"] = float(double_floor)
@@ -119,12 +119,12 @@ class Budget:
         ro = roundoff or ("|figure - figure of a run with its driving input perturbed by "
                           f"{perturbation} (relative), same steps|")
         it = (f"iteration allowance = max({self.fraction:g} x discretization error, floor)" if self.steady_rows()
-              else f"iteration error {TRANSIENT}: no iteration to a steady state")
+              else "iteration error n/a: no iteration to a steady state")
         return {"name": f"{name} ({it}; round-off floor = {ro})", "rows": self.rows}
 
     def steady_rows(self) -> list:
         """The rows with an iteration error (not transient)."""
-        return [r for r in self.rows if r["iteration_error"] != TRANSIENT]
+        return [r for r in self.rows if not isinstance(r["iteration_error"], str)]
 
     def worst(self) -> float:
         return max((r["iteration / allowance"] for r in self.steady_rows()), default=math.nan)

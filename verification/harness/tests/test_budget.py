@@ -74,7 +74,9 @@ def test_transient_rows_say_so_and_stay_out_of_the_iteration_threshold():
     b = budget.Budget()
     row = b.add("dt error", 4, 1e-4, discretization=1e-4, source="analytic", iteration=None, roundoff=1e-14)
     assert row["iteration_error"] == budget.TRANSIENT and not b.steady_rows()
-    assert "n/a: transient" in b.variant()["name"]
+    assert "n/a" in b.variant()["name"]
+    b.add("bound", None, 0.5, discretization=0.0, source="exact", iteration="n/a: closed form")
+    assert len(b.rows) == 2 and not b.steady_rows()
     assert b.roundoff_threshold()["pass"]
     row = b.add("conserved", 4, 3e-15, discretization=0.0, source="exact", iteration=None, double_floor=2.2e-15)
     assert abs(row["figure / double floor"] - 3e-15 / 2.2e-15) < 1e-12

@@ -38,7 +38,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report, runner  # noqa: E402
+from harness import Case, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -147,6 +147,24 @@ def body(case):
     variants.append({"name": f"(c) two-disk normal oscillation, omega = {lf['omega']:.6g} rad/s, {lf['steps']} steps "
                              "(N: dt / (2/omega); error: |omega_d / predicted - 1|)", "rows": lrows})
 
+    # error budget (harness/budget.py; issue 30): no time stepping to a steady state in (a)-(c). (a) and (c) are
+    # exact in exact arithmetic (the figure is round-off): beside the double floor, n_dof eps for a backward
+    # stable symmetric eigensolver (Golub & Van Loan, Matrix Computations, 4th ed. (2013), sec. 8.3) and eps for
+    # the recurrence fit; (b) is limited by the bisection's resolution 0.2 / 2^22 (its discretization).
+    bud = budget.Budget()
+    for r in rows:
+        if r["spectrum_err"] is not None:
+            bud.add(f"(a) {r['packing']}: max |omega^2 - omega_analytic^2| / omega_max^2", r["N"], r["spectrum_err"], 0.0,
+                    "exact: analytic spectrum (the figure is round-off)", "n/a: direct eigensolver",
+                    double_floor=3 * r["N"] * budget.DOUBLE_EPS)
+        bud.add(f"(b) {r['packing']}: |dt_blowup / dt_exact - 1|", r["N"], r["error"], 0.2 / 2**22,
+                "bisection resolution 0.2 / 2^22", "n/a: bisection of fixed-step runs")
+    for r in lf["rows"]:
+        bud.add(f"(c) pair, dt = {r['fraction_of_critical']:g} x 2/omega: |omega_d / predicted - 1|", None, r["rel_dev"],
+                0.0, "exact: three-term recurrence (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+    variants.append(bud.variant(roundoff="not measured (the tool's runs have no perturbed-input switch); double floor: "
+                                         "3 n_disks eps (a), eps (c: its figure / eps is the least-squares fit's "
+                                         "amplification of round-off on the sampled positions)"))
     fig, ax = figures._new("(a) Normal-mode spectra, omega / omega_max")
     for k, (label, s) in enumerate(spectra.items()):
         ax.plot(np.arange(len(s)) / max(len(s) - 1, 1), np.sort(s), figures.MARKERS[k % 10] + "-", ms=3, lw=0.7,

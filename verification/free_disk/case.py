@@ -30,6 +30,14 @@ Thresholds
     same for the rotation); (3) max |dF_applied| / max |dF_step| <= JUMP_RATIO_LIMIT = 0.75;
     (4) max |x_1 - x_4| / R <= EXACT_LIMIT = 1e-12; (5) observed order of max_t |x_n - x_2n| over
     n = 2..32 >= ORDER_MIN = 1.5.
+    Error budget (harness/budget.py): transient runs (iteration error "n/a: transient"). (1) the slip
+    against the reference v = u_f (what is left of the decay plus the discretization), its round-off
+    floor from the run repeated with U0 x (1 + 1e-14) (one more 25000-step run, 2 s);
+    (2), (4) exact in exact arithmetic: round-off figures beside the double floor; (5) the
+    discretization error of the n = 32 trajectory by Richardson extrapolation with the observed
+    order, |x_16 - x_32| / (2^p - 1) (Roache 1998, eq. 5.4.1), and its round-off floor
+    max_t |x_32 - x_32 of the run with U0 x (1 + 1e-14)| / R; round-off <= 1 % of the
+    discretization error.
 """
 import math
 import sys
@@ -39,7 +47,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -55,7 +63,7 @@ SUBSTEPS = [2, 4, 8, 16, 32]
 TRANSIENT = 200  # steps left out of the jump statistics (the impulsive start)
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Velocity of a free disk accelerated by the flow in a periodic box against the fluid's "
@@ -144,6 +152,31 @@ def body(case):
     rows = report.make_rows(SUBSTEPS[:-1], diffs, [con[n] for n in SUBSTEPS[:-1]],
                             [{"dt_DE_s": con[n].summary["coupling"]["dt_dem"]} for n in SUBSTEPS[:-1]])
     variants.append({"name": "disk against a fixed disk: sub-steps n (error: max_t |x_n - x_2n| / R)", "rows": rows})
+
+    # error budget (harness/budget.py): transient runs; round-off from U0 x (1 + eps)
+    eps, bud = budget.ROUNDOFF_PERTURBATION, budget.Budget()
+    u_ro = [U0 * (1.0 + eps)] + list(sc["fluid"]["velocity"][1:])
+    d_ro = load(run(SCENE, "avg_on_roundoff", {"coupling.average_two_steps": True, "fluid.velocity": u_ro}))
+    slip_ro = abs(abs((d_ro["ts"]["momentum_x"][-1] / d_ro["ts"]["mass"][-1] - d_ro["vx"][-1]) / (U0 * (1.0 + eps)))
+                  - abs(a["slip"]))
+    bud.add("(1) final slip |u_f - v| / U0", None, abs(a["slip"]), abs(a["slip"]),
+            "reference v = u_f (decay left + discretization)", None, slip_ro)
+    bud.add("(2) max |m dv - F_applied dt| / max |F dt|", None, a["newton"], 0.0,
+            "exact: Newton with the applied force (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+    bud.add("(2) max |I domega - T_applied dt| / max |T dt|", None, a["newton_rot"], 0.0,
+            "exact: Newton with the applied torque (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+    bud.add("(4) no contact: max |x(n = 1) - x(n = 4)| / R", None, exact, 0.0,
+            "exact: constant force over the sub-steps (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)
+    n_f = SUBSTEPS[-1]
+    c_ro = load(run(CONTACT, f"contact_n{n_f}_roundoff", {"coupling.substeps": n_f, "fluid.velocity":
+                [v * (1.0 + eps) for v in runner.read_scene(CONTACT)["fluid"]["velocity"]]}))
+    ro_traj = float(np.max(np.hypot(c_ro["x"] - traj[n_f]["x"], c_ro["y"] - traj[n_f]["y"]))) / R
+    bud.add(f"(5) contact: trajectory error of n = {n_f}, max_t |x_{n_f} - x_inf| / R", n_f,
+            diffs[-1] / (2.0**order - 1.0), diffs[-1] / (2.0**order - 1.0),
+            f"Richardson |x_{n_f // 2} - x_{n_f}| / (2^p - 1), p = {order:.3f} (observed)", None, ro_traj)
+    thr_list.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"|figure - figure of the run with U0 x (1 + {eps:g})| "
+                                         "double floor: IEEE double eps"))
 
     # figures
     d = a["d"]

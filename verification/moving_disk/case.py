@@ -34,6 +34,12 @@ Measured
 
 Threshold
     |F_moving - F_fixed| / |F_fixed| <= GALILEO_LIMIT = 2 % for each scheme at Ma = 0.027.
+    Error budget (harness/budget.py): the frame difference is a discretization error (Galilean
+    invariance is exact for the continuum) against the fixed-disk reference; its iteration error is
+    the remaining change of the difference itself over the whole averaging windows of the run (the
+    runs stop at a fixed step, the disk near the channel's end), from the geometric rate of its
+    successive changes (harness/budget.tail_estimate), <= 1 % of the frame difference; round-off
+    floor not measured (a perturbed pair of runs costs as much as the case).
 """
 import math
 import sys
@@ -43,7 +49,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report, runner  # noqa: E402
+from harness import Case, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -54,9 +60,10 @@ GALILEO_LIMIT = 0.02
 OFFSETS = {"simple": [0.0, 0.25, 0.5, 0.75], "bouzidi": [0.0]}  # sub-node shifts of the fixed disk, x h
 SCHEMES = [("bouzidi", "Bouzidi interpolated bounce-back"), ("simple", "simple bounce-back (Ladd)")]
 MACH_SWEEP = [32, 64, 128]  # C / U (full mode, Bouzidi)
+ITER_WINDOWS = 8            # window means the iteration error is estimated from (error budget)
 
 # --- regression tolerances against the committed baseline (baseline.json, harness/baseline.py) ---
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 
 REFERENCE = {
     "description": "Steady drag on a disk moving at U through fluid at rest in a channel with walls at "
@@ -85,6 +92,12 @@ def fluctuation(f, window, period):
     centred = seg[period // 2: period // 2 + len(trend)]  # the sample in the middle of each mean
     dev = (centred - trend)[-window:] / abs(seg[-window:].mean())
     return float(np.sqrt(np.mean(dev**2))), float(np.max(np.abs(dev)))
+
+
+def window_means(fx, window: int) -> np.ndarray:
+    """Means of the force over the last (at most ITER_WINDOWS) whole windows, oldest first."""
+    k = min(ITER_WINDOWS, len(fx) // window)
+    return np.array([fx[len(fx) - (i + 1) * window:len(fx) - i * window].mean() for i in reversed(range(k))])
 
 
 def body(case):
@@ -131,10 +144,17 @@ def body(case):
         rms_avg, max_avg = fluctuation(fl["fx"], w, g["period"])
         rms_raw, max_raw = fluctuation(fl["fx_step"], w, g["period"])
         wall = lab.summary["wall_time_s"] + sum(fr.summary["wall_time_s"] for fr, _ in fixed)
+        # error budget: the frame difference over successive windows and its remaining change from the geometric
+        # rate of its successive changes (harness/budget.tail_estimate)
+        m_mov = window_means(fl["fx"], w)
+        m_fix = np.mean([window_means(f["fx"], w) for _, f in fixed], axis=0)
+        seq = np.abs(m_mov - m_fix) / np.abs(m_fix)
+        iteration, rate = budget.tail_estimate(seq)
         return {"lab": lab, "fl": fl, "fixed": fixed, "g": g, "F_moving_N": f_mov * thick, "F_fixed_N": f_fix * thick,
                 "error": abs(f_mov - f_fix) / abs(f_fix), "p_behind_Pa": p_behind,
                 "fluct_rms_raw": rms_raw, "fluct_max_raw": max_raw, "fluct_rms_avg": rms_avg,
                 "fluct_max_avg": max_avg, "u_lattice": g["u_lat"], "lambda": lam_, "wall": wall,
+                "iteration_error": iteration, "iteration_rate": rate, "difference_by_window": seq,
                 "offsets": len(fixed)}
 
     results = {s: run_pair(s, lam, f"scheme_{s}") for s, _ in SCHEMES}
@@ -148,6 +168,16 @@ def body(case):
         row["wall_time_s"] = r["wall"]
         variants.append({"name": label, "rows": [row]})
         thr.append(th.at_most(f"{label}: |F_moving - F_fixed| / |F_fixed|", r["error"], GALILEO_LIMIT))
+
+    bud = budget.Budget()
+    for s, label in SCHEMES:
+        r = results[s]
+        row = bud.add(f"{label}: |F_moving - F_fixed| / |F_fixed|", n_nodes, r["error"], r["error"],
+                      "fixed disk in the disk's frame (Galilean invariance)", r["iteration_error"])
+        row["rate of the window changes"] = r["iteration_rate"]
+        row["difference over the last windows"] = ", ".join(f"{x:.4e}" for x in r["difference_by_window"])
+    thr.append(bud.threshold())
+    variants.append(bud.variant(roundoff="not measured (a perturbed pair of runs costs as much as the case)"))
 
     sweep = []
     if case.mode == "full":

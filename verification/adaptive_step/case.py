@@ -34,6 +34,13 @@ Thresholds (named constants below)
     (d) max_t |y(adaptive) - y(n = 1)| <= max_t |y(n = 4) - y(n = 1)| (within the temporal error of
         the fixed step), for the schedule and for the Mach bound; the Mach-bounded run holds
         u/C <= 0.005 at every look and changes its step at least once.
+    Error budget (harness/budget.py): fixed-time runs (iteration error "n/a"). (a), (b) mass and (c)
+    are zero in exact arithmetic (a steady TRT field and C_D do not depend on the step history;
+    mass is conserved): (a) and (b) mass stand beside the double floor, (c) is what is left of the
+    acoustic transient the change excites, plus round-off; (b) the adaptive run's L2 error against
+    the analytic decay, its round-off floor from the run repeated with U x (1 + 1e-14) (<= 1 % of
+    the error); (d) the adaptive runs' deviation from n = 1 beside the temporal error of the fixed
+    step, max |y(n = 4) - y(n = 1)|.
 """
 import json
 import math
@@ -44,7 +51,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, runner  # noqa: E402
+from harness import Case, budget, figures, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -60,7 +67,7 @@ MASS_LIMIT = 1e-12  # (b) relative mass change of a periodic box over the run (r
 CD_LIMIT = 5e-5     # (c) a tenth of disk_drag's SETTLE_LIMIT (5e-4): invisible to its C_D check
 MACH_BOUND = 0.005  # (d) the Mach bound of the settling disk (its fixed-step u/C reaches 0.009)
 
-BASELINE = bl.Policy(path=HERE / "baseline.json")
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",))
 REFERENCE = {
     "description": "Runs whose LB step changes in flight (run.step_changes, run.max_mach) against the "
                    "same scenes at a fixed step: steady fields (Poiseuille), a decaying Taylor-Green "
@@ -237,6 +244,27 @@ def body(case):
                                "n_min": int((x["run"].summary.get("adaptive_step") or {}).get("n_min", 0)),
                                "wall_time_s": float(x["run"].summary["wall_time_s"])} for x in sd]})
 
+    # error budget (harness/budget.py)
+    bud, eps = budget.Budget(), budget.ROUNDOFF_PERTURBATION
+    for k in ("halved_restored", "halved"):
+        bud.add(f"(a) Poiseuille, {k}: max |du| / u_max against the fixed step", 16, pdiff[k], 0.0,
+                "exact: steady TRT field depends on Lambda only", "n/a: fixed-time runs", double_floor=budget.DOUBLE_EPS)
+    tg_ro = run(case, TAYLOR_GREEN, "tg_adaptive_roundoff",
+                {**TG_RUNS[2][1], "fluid.taylor_green": tg_scene["fluid"]["taylor_green"] * (1.0 + eps)})
+    tg_scene_ro = {**tg_scene, "fluid": {**tg_scene["fluid"], "taylor_green": tg_scene["fluid"]["taylor_green"] * (1.0 + eps)}}
+    bud.add("(b) Taylor-Green, adaptive 4-2-1-3-4: relative L2 error of u", 32, tg[2]["error"], tg[2]["error"],
+            "analytic decay (Taylor & Green 1937)", None, abs(tg_error(tg_ro, tg_scene_ro) - tg[2]["error"]))
+    bud.add("(b) Taylor-Green, adaptive: max |mass - mass(0)| / mass(0)", 32, tg[2]["mass_change"], 0.0,
+            "exact: mass conserved", None, double_floor=budget.DOUBLE_EPS)
+    bud.add("(c) disk drag, halved and restored: |C_D - C_D(fixed)| / C_D", DD_N, abs(dd["halved_restored"]["cd"] - cd0) / cd0,
+            0.0, "exact: steady C_D independent of the step history (the figure is transient left + round-off)",
+            "n/a: fixed-time runs")
+    for x in sd[2:]:
+        bud.add(f"(d) settling disk, {x['label']}: max |y - y(n = 1)| [m]", None, x["dev"], temporal,
+                "temporal error of the fixed step: max |y(n = 4) - y(n = 1)|", None)
+    thr.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"(b) |error - error of the run with U x (1 + {eps:g})|; double floor: IEEE "
+                                         "double eps"))
     # Figures
     fig, ax = figures._new("Taylor-Green vortex: kinetic energy and LB step")
     for x in tg:

@@ -39,6 +39,10 @@ Thresholds
         per-step identities are checked to 1e-12 in (a)); no disk reached a periodic side (the coupling maps disks inside the
         lattice only);
     (c) equal state hashes of repeated runs with the same thread count.
+    Error budget (harness/budget.py): every figure of (a) and (b) is an exact identity (no
+    discretization error, no iteration: checked step by step or over a fixed run), i.e. round-off
+    itself: the table puts each beside its round-off floor, measured for (a) by the same box without
+    disks (probe --fluid-only), and beside the double-precision floor (eps); (c) is bitwise.
 """
 import json
 import math
@@ -51,7 +55,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report  # noqa: E402
+from harness import Case, budget, figures, report  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -68,8 +72,10 @@ SCHEMES = [("simple", "simple bounce-back (Ladd)"), ("bouzidi", "Bouzidi interpo
 # (a) and the unexplained residuals are exact balances (round-off): the default floors. (b) 250 free
 # disks colliding for 10000 steps are chaotic: their drifts, masses and clearances move by a few
 # percent with any change of round-off: 5 %. (c) is throughput (timings): not a baseline figure.
-BASELINE = bl.Policy(path=HERE / "baseline.json", rules=[
+BASELINE = bl.Policy(path=HERE / "baseline.json", row_id=("figure",), rules=[
     ("(c) throughput*", bl.SKIP),
+    ("Error budget*: figure / double floor", bl.SKIP),
+    ("Error budget*", bl.Tol(abs=1e-11, sense="small")),
     ("(b) *: unexplained_*", bl.Tol(abs=1e-11, sense="small")),
     ("(b) *", bl.Tol(rel=0.05)),
     ("threshold: (b) *smallest distance*", bl.Tol(rel=0.05)),
@@ -198,6 +204,25 @@ def body(case):
         thr.append(th.at_most(f"(b) {label}: unexplained fluid mass change / fluid mass", unexplained_m, BUDGET_M_LIMIT))
         thr.append(th.at_least(f"(b) {label}: smallest distance of a disk to a periodic side [nodes]",
                                j["min_edge_clearance_nodes"], 1.0))
+    # error budget (harness/budget.py): exact identities, round-off themselves
+    bud = budget.Budget()
+    fl_abs = floor["step_balance"]["max_abs_momentum_residual"]
+    for s, label in SCHEMES:
+        b = fixed[s]["step_balance"]
+        bud.add(f"(a) {label}: max |momentum residual| per step [lattice units]", 64, b["max_abs_momentum_residual"],
+                0.0, "exact: link impulse = fluid momentum lost", "n/a: per-step identity", fl_abs)
+        bud.add(f"(a) {label}: max per-step mass identity residual / fluid mass", 64, b["max_rel_mass_residual"], 0.0,
+                "exact: mass identity", "n/a: per-step identity", double_floor=budget.DOUBLE_EPS)
+    for tag, (label, j) in free.items():
+        p0 = math.hypot(*j["momentum_si"]["fluid_start"])
+        bud.add(f"(b) {label}: unexplained momentum change / initial fluid momentum", j["disks"],
+                math.hypot(*j["momentum_si"]["unexplained"]) / p0, 0.0, "exact: momentum budget",
+                "n/a: fixed run", double_floor=budget.DOUBLE_EPS)
+        bud.add(f"(b) {label}: unexplained fluid mass change / fluid mass", j["disks"],
+                abs(j["mass"]["unexplained_kg"]) / j["mass"]["fluid_start_kg"], 0.0, "exact: mass budget",
+                "n/a: fixed run", double_floor=budget.DOUBLE_EPS)
+    budget_variant = bud.variant(roundoff="(a) momentum: max |residual| of the same box without disks (probe "
+                                          "--fluid-only, the fluid step's own round-off); double floor: IEEE double eps")
     variants.append({"name": f"(b) free disks, {FREE_STEPS} LB steps (error: |total momentum change| / "
                              "initial fluid momentum; all columns relative to the initial fluid momentum or mass)",
                      "rows": rows})
@@ -282,6 +307,7 @@ def body(case):
               "(b) disks": "radius 3-5 h, density 2650 kg/m^3, seed 7, in the central 200 h x 200 h",
               "(b) u0": "(0.01, 0.004) lattice", "(b) steps": FREE_STEPS, "threads": threads,
               "probe": str(exe)}
+    variants.append(budget_variant)
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 

@@ -34,6 +34,11 @@ Physics and scenes
     3. Divergence-scan cost: wall time with run.divergence_every = 1 against 10^9, best of REPS
        repetitions, on a channel (poiseuille.toml, 128 x 256) and a coupled scene (disk_drag, D/h = 20).
 
+Error budget (harness/budget.py, in maps.py): the judged shear-wave corner error with its
+    discretization error (against the analytic wave), iteration error "n/a: transient" and round-off
+    floor (the worst corner cell repeated with Ma x (1 + 1e-14)), round-off <= 1 % of it; the map
+    verdicts, hard cases and counts are outcomes and the divergence-scan cost is a timing: no budget.
+
 Thresholds: named constants next to what they check, in each study's module: maps.py (1),
     hard_cases.py (2), divergence_cost.py (3). The case composes the three studies in this order.
 """

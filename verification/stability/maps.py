@@ -12,7 +12,7 @@ import subprocess
 
 import numpy as np
 
-from harness import figures, report, runner
+from harness import budget, figures, report, runner
 from harness import thresholds as th
 
 from .common import CS, DISK, HERE, OP_SETS, OPS, SHEAR, fields, run_raw
@@ -308,6 +308,21 @@ def study(case):
     bad_exit = sum(c["exit"] not in (0, 3) for v in maps.values() for c in v.values())
     thr.append(th.equal_to("map runs ending other than exit 0 (completed) or 3 (diverged, detected)", bad_exit, 0))
     variants = case.variants
+    # error budget (harness/budget.py): the judged corner error (transient: no iteration) against the analytic wave,
+    # its round-off floor from the worst corner cell repeated with Ma (so A and U0) x (1 + eps); the stability
+    # verdicts and counts are outcomes, not errors
+    eps, bud = budget.ROUNDOFF_PERTURBATION, budget.Budget()
+    model_w, lam_w, ma_w, cell_w = max(((mdl, l, m, c) for (sn, mdl), v in maps.items() if sn == "shear"
+                                        for (l, m), c in v.items() if l >= SHEAR_ERR_CORNER[0] and m <= SHEAR_ERR_CORNER[1]),
+                                       key=lambda x: x[3]["error"])
+    ro_cell = shear_cell(case, model_w, lam_w, ma_w * (1.0 + eps), shear_scene)
+    bud.add(f"shear wave: max RMS error / A in the corner (worst: {dict(OPS)[model_w]}, lambda = {lam_w}, Ma = {ma_w})",
+            shear_scene["domain"]["ny"], cell_w["error"], cell_w["error"], "analytic advected shear wave", None,
+            abs(ro_cell["error"] - cell_w["error"]))
+    thr.append(bud.roundoff_threshold())
+    variants.append(bud.variant(roundoff=f"|error - error of the worst cell run with Ma x (1 + {eps:g})|; the map "
+                                         "verdicts, hard cases and counts are outcomes (no error budget); the "
+                                         "divergence-scan cost is a timing"))
     for (scene_name, model), cells in maps.items():
         n = shear_scene["domain"]["ny"] if scene_name == "shear" else DISK_N
         rows = []

@@ -62,7 +62,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, figures, report, runner  # noqa: E402
+from harness import Case, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -83,6 +83,11 @@ MARCH_LIMIT = 1e-13          # max |f_marched - f_exact|
 OFFSET_LIMIT = 1e-9          # |offset - (16 Lambda - 3) g / (24 nu)| / u_max
 SPECTRUM_SLACK = 1e-8        # largest |z| at the steady state <= 1 + this (J by differences, h = 1e-5)
 GROWTH_Z_LIMIT = 1e-13       # |marched mass growth per step - z|, |z - 1| where mass is conserved
+# Error budget (harness/budget.py): the marched Poiseuille profile's iteration error (|u| <= sum_q |e_q| max|df|,
+# sum_q |e_q| = 4 + 4 sqrt(2) for D2Q9) <= 1 % of its discretization error (the discrete offset against the
+# parabola); at Lambda = 3/16 (offset 0) a quarter of OFFSET_LIMIT, as poiseuille/case.py does for its exact variants
+ITERATION_FLOOR_EXACT = 0.25 * OFFSET_LIMIT
+SUM_ABS_E = 4.0 + 4.0 * math.sqrt(2.0)
 
 CS = 1.0 / math.sqrt(3.0)
 PERIODIC = [  # (label, args)
@@ -265,7 +270,7 @@ def stability_part(case, tool, thr, variants):
     return curves
 
 
-def steady_part(case, tool, thr, variants):
+def steady_part(case, tool, thr, variants, bud=None):
     g = 1e-4
     offsets, wp = [], []
     for ny in STEADY_NY[case.mode]:
@@ -286,6 +291,13 @@ def steady_part(case, tool, thr, variants):
                                         march_vs_exact=s["march_vs_exact"], spectral_radius=s["spectral_radius"]))
             thr.append(th.at_most(f"(e) Poiseuille TRT Lambda = {L:.6g}, ny = {ny}: max |offset - (16 Lambda - 3) g/(24 nu)| / u_max",
                                   dev, OFFSET_LIMIT))
+            if bud is not None:  # the marched profile: discretization (exact discrete offset) and iteration error
+                disc = float(np.max(np.abs(off)) / umax)
+                exact = abs(16 * L - 3) < 1e-12
+                bud.add(f"(e) Poiseuille TRT Lambda = {L:.6g}: max |u - u_parabola| / u_max of the marched solver", ny,
+                        disc, 0.0 if exact else disc,
+                        "exact: Lambda = 3/16" if exact else "continuum parabola (discrete offset, Newton solution)",
+                        SUM_ABS_E * s["march_vs_exact"] / umax, floor=ITERATION_FLOOR_EXACT if exact else 0.0)
             thr.append(th.at_most(f"(e) Poiseuille TRT Lambda = {L:.6g}, ny = {ny}: |S(f) - f| of the Newton solution",
                                   s["fixed_point_residual"], FIXED_LIMIT))
             thr.append(th.at_most(f"(e) Poiseuille TRT Lambda = {L:.6g}, ny = {ny}: |f_marched - f_exact|",
@@ -352,7 +364,23 @@ def body(case):
     dispersion_part(case, tool, thr, variants)
     sw = shear_part(case, tool, thr, variants)
     stability_part(case, tool, thr, variants)
-    steady_part(case, tool, thr, variants)
+    bud = budget.Budget()
+    steady_part(case, tool, thr, variants, bud)
+    # error budget of (a) and (b), from their tables and thresholds: (a) a comparison at round-off (its differencing
+    # floor: eps / h of the central differences, h = 2e-4); (b) the symbol's O(k^2) discretization error
+    for v in variants:
+        if v["name"].startswith("(a) periodic operator"):
+            for r in v["rows"]:
+                bud.add(f"(a) {r['variant']}: max |A_solver(k) - A(k)|", r["N"], r["error"], 0.0,
+                        "exact: the symbol (the figure is J's differencing error + round-off)", "n/a: direct",
+                        double_floor=budget.DOUBLE_EPS / 2e-4)
+    for t in thr:
+        if t["name"].startswith("(b)") and "at k = 2 pi/" in t["name"]:
+            bud.add(t["name"], None, float(t["value"]), float(t["value"]), "continuum nu, c_s (Lallemand & Luo 2000)",
+                    "n/a: direct (the symbol's eigenvalues)")
+    thr.append(bud.threshold())
+    variants.append(bud.variant(roundoff="not measured (a tool without a perturbed-input run); double floor of (a): "
+                                         "eps / h, h = 2e-4 the differencing step"))
     params = {"periodic lattice N": PERIODIC_N[case.mode], "u0 (periodic check)": "(0.05, 0.02)",
               "differencing step h": "2e-4 (Richardson: (4 D(h) - D(2h)) / 3)",
               "stability scan": "48 x 48 half zone + compass search; du = 0.02, bisection to du/2^14; |z| <= 1 + 1e-9",

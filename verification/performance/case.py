@@ -40,7 +40,8 @@ Noise
 Thresholds (judged)
     Only correctness: the benchmark ran and wrote its JSON; every determinism check (1 vs 2 threads,
     streaming vs ordinary stores) is bitwise identical. Timing targets are measured and tabulated
-    (met / not met), never judged.
+    (met / not met), never judged. No error budget applies (harness/budget.py): no judged figure is an
+    error (the report says so in a note).
 
 Modes
     gate: lbde_bench --smoke (small sizes, one repetition: checks that it runs, not the numbers);
@@ -119,6 +120,9 @@ def body(case):
                        float(sum(not c["bitwise_identical"] for c in data["determinism"])), 0.0)]
 
     params, notes = parameters_and_notes(data, exe, cmd, smoke)
+    notes.append("Error budget (issue 30; harness/budget.py): none applies. The case measures speed, not an error: "
+                 "its two judged figures are a completion flag and a count of bitwise comparisons that differ, "
+                 "exact outcomes with no discretization, iteration or round-off error to budget.")
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 
 

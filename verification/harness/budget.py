@@ -9,8 +9,11 @@ below the discretization error before a figure and its observed order are used.
     b = Budget()
     b.add("(a) L2 error at lx/2", N, value, discretization=err, source="analytic",
           iteration=it, roundoff=ro)          # ro None: not measured for this figure
+    b.add("(b) contact duration error", N, e, discretization=e, source="analytic",
+          iteration=None, roundoff=ro)        # a transient figure: its iteration error is "n/a: transient"
     case.variants.append(b.variant())         # the table, one row per figure
     case.thresholds.append(b.threshold())     # fails when an iteration error is out of budget
+                                              # (over the figures with one; roundoff_threshold() too)
 
 Each figure's iteration error is allowed ITERATION_FRACTION (1 %) of its discretization error, or an
 absolute floor near round-off where the discretization error is itself zero in exact arithmetic (a
@@ -82,9 +85,10 @@ class Budget:
         iteration error plus round-off: its iteration error is at most |figure| + round-off floor,
         which replaces the estimate where smaller (the estimate itself sits at round-off there).
         iteration None: a transient figure (no iteration to a steady state): the row says TRANSIENT
-        and the threshold leaves it out; a string: the same with that reason ("n/a: closed form"). double_floor: for a figure that is itself round-off (an
-        exact conservation, a symbol comparison), the double-precision floor it is compared with
-        (e.g. DOUBLE_EPS x the number of terms summed): the row shows figure / double floor."""
+        and the threshold leaves it out; a string: the same with that reason ("n/a: closed form").
+        double_floor: for a figure that is itself round-off (an exact conservation, a symbol
+        comparison), the double-precision floor it is compared with (e.g. DOUBLE_EPS x the number
+        of terms summed): the row shows figure / double floor."""
         if iteration is None or isinstance(iteration, str):
             row = {"N": n, "figure": figure, "value": float(value), "discretization_error": float(discretization),
                    "discretization from": source, "iteration_error": iteration or TRANSIENT,

@@ -40,6 +40,13 @@ Threshold
     runs stop at a fixed step, the disk near the channel's end), from the geometric rate of its
     successive changes (harness/budget.tail_estimate), <= 1 % of the frame difference; round-off
     floor not measured (a perturbed pair of runs costs as much as the case).
+
+Status
+    The Bouzidi frame difference fails its budget: it still moves by ~4e-5 per window after the
+    five whole acoustic windows a run holds (rate 0.66), an estimated iteration error of 2.6 % of
+    the difference (allowed: 1 %). A longer channel does not help (the window, an acoustic period,
+    grows with it); the figure and its 2 % threshold stand, the budget says how far they can be
+    trusted. The report says so with the numbers; the limit is the issue's and stays as it is.
 """
 import math
 import sys

@@ -178,20 +178,6 @@ def body(case):
             thr.append(th.at_most(f"{label}: relative L2 error of u_theta(r) at t = a^2/nu, a/h = {ns[-1]}",
                                   prof_errs[-1], BOUZIDI_PROFILE_LIMIT))
 
-    # error budget (harness/budget.py; issue 30): the judged torque and profile errors at the finest a/h are time-
-    # and grid-discretization errors against the analytic transient; iteration error n/a (transient runs); no
-    # round-off run here (the finest runs would be repeated), so the round-off floor is not measured
-    from harness import budget  # noqa: E402
-    bud = budget.Budget()
-    for scheme, (label, errs, prof_errs, *_rest) in results.items():
-        for k, x in enumerate(SAMPLE_TIMES):
-            if x >= JUDGED_FROM:
-                e = abs(float(errs[-1][k]))
-                bud.add(f"{label}: |T/T_ref - 1| at t nu/a^2 = {x:g}", ns[-1], e, e, "analytic (Weber transform)", None)
-        bud.add(f"{label}: relative L2 error of u_theta(r) at t = a^2/nu", ns[-1], prof_errs[-1], prof_errs[-1],
-                "analytic (Weber transform)", None)
-    variants.append(bud.variant(roundoff="not measured (no round-off run of the finest a/h)"))
-
     tt = np.geomspace(0.01, 1.0, 40)
     dense = reference(exe, "cylinder", times=list(tt), radii=[2.0])
     fig, ax = figures._new("Torque on the impulsively rotated disk")

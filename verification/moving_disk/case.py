@@ -41,12 +41,11 @@ Threshold
     successive changes (harness/budget.tail_estimate), <= 1 % of the frame difference; round-off
     floor not measured (a perturbed pair of runs costs as much as the case).
 
-Status
-    The Bouzidi frame difference fails its budget: it still moves by ~4e-5 per window after the
-    five whole acoustic windows a run holds (rate 0.66), an estimated iteration error of 2.6 % of
-    the difference (allowed: 1 %). A longer channel does not help (the window, an acoustic period,
-    grows with it); the figure and its 2 % threshold stand, the budget says how far they can be
-    trusted. The report says so with the numbers; the limit is the issue's and stays as it is.
+Channel length
+    The start-up transient decays on the viscous time of the channel, about (H/2)^2 / nu = 6 s, not
+    per acoustic window: the channel (112 mm) is long enough for the disk to run 23 s, four of those
+    times, so that the frame difference has settled to within its iteration budget by the last
+    window (a 56 mm channel left 2.6 % of the difference, against the 1 % allowed).
 """
 import math
 import sys

@@ -53,7 +53,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from harness import Case, analysis, figures, report, runner  # noqa: E402
+from harness import Case, analysis, budget, figures, report, runner  # noqa: E402
 from harness import baseline as bl  # noqa: E402
 from harness import thresholds as th  # noqa: E402
 
@@ -188,7 +188,7 @@ def judge_scheme(thr, label, what, ns, errs, times, judged_from, limit, order_ba
                                  order, *order_band))
 
 
-def run_drum(case, exe, thr, variants, work, figs):
+def run_drum(case, exe, thr, variants, work, figs, bud):
     scene = runner.read_scene(DRUM_SCENE)
     c = scene["container"]
     R, om, cx, cy = c["radius"], c["omega"], c["x"], c["y"]
@@ -230,6 +230,12 @@ def run_drum(case, exe, thr, variants, work, figs):
                      DRUM_BOUZIDI_TORQUE_LIMIT if bz else DRUM_SIMPLE_TORQUE_LIMIT, DRUM_BOUZIDI_ORDER if bz else None)
         thr.append(th.at_most(f"drum, {label}: relative L2 error of u_theta(r) at t nu/R^2 = {DRUM_T_END:g}, N = {ns[-1]}",
                               prof_errs[-1], DRUM_BOUZIDI_PROFILE_LIMIT if bz else DRUM_SIMPLE_PROFILE_LIMIT))
+        for k in judged:
+            e = abs(float(errs[-1][k]))
+            bud.add(f"drum, {label}: |T/T_ref - 1| at t nu/R^2 = {DRUM_SAMPLE_TIMES[k]:g}", ns[-1], e, e,
+                    "analytic (series in the zeros of J1)", None)
+        bud.add(f"drum, {label}: relative L2 error of u_theta(r) at t nu/R^2 = {DRUM_T_END:g}", ns[-1], prof_errs[-1],
+                prof_errs[-1], "analytic (series in the zeros of J1)", None)
         out[scheme] = (label, errs, curves, profs)
     tt = np.geomspace(0.005, DRUM_T_END, 40)
     dense = reference(exe, "drum", times=list(tt), radii=[0.5])
@@ -263,7 +269,7 @@ def run_drum(case, exe, thr, variants, work, figs):
             "drum R/h": str(ns), "drum t_end": f"{DRUM_T_END:g} R^2/nu", "drum sample times t nu/R^2": str(DRUM_SAMPLE_TIMES)}
 
 
-def run_couette(case, exe, thr, variants, work, figs):
+def run_couette(case, exe, thr, variants, work, figs, bud):
     scene = runner.read_scene(COUETTE_SCENE)
     p, c = scene["particles"][0], scene["container"]
     a, b, om, cx, cy = p["radius"], c["radius"], p["omega"], p["x"], p["y"]
@@ -325,6 +331,13 @@ def run_couette(case, exe, thr, variants, work, figs):
         thr.append(th.at_most(f"Couette, {label}: relative L2 error of u_theta(r) at t nu/a^2 = {COUETTE_T_END:g}, "
                               f"N = {ns[-1]}", prof_errs[-1],
                               COUETTE_BOUZIDI_PROFILE_LIMIT if bz else COUETTE_SIMPLE_PROFILE_LIMIT))
+        for what, e_, js in (("inner disk", e_in, ji), ("outer wall", e_out, jo)):
+            for k in js:
+                e = abs(float(e_[-1][k]))
+                bud.add(f"Couette, {label}: {what} |T/T_ref - 1| at t nu/a^2 = {COUETTE_SAMPLE_TIMES[k]:g}", ns[-1], e, e,
+                        "analytic (series in the roots of J1(l) Y1(l b) - J1(l b) Y1(l))", None)
+        bud.add(f"Couette, {label}: relative L2 error of u_theta(r) at t nu/a^2 = {COUETTE_T_END:g}", ns[-1],
+                prof_errs[-1], prof_errs[-1], "analytic (Couette series)", None)
         out[scheme] = (label, e_in, e_out, curves, profs)
     tt = np.geomspace(0.005, COUETTE_T_END, 50)
     dense = reference(exe, "couette", b=COUETTE_B, times=list(tt), radii=[1.5])
@@ -451,9 +464,21 @@ def body(case):
                                   prof_errs[-1], BOUZIDI_PROFILE_LIMIT))
 
     series_checks(exe, thr)
+    # error budget (harness/budget.py): every judged torque and profile error at the finest resolution is a time- and
+    # grid-discretization error against its analytic transient; iteration error n/a (transient runs); round-off not
+    # measured (it would repeat the finest runs)
+    bud = budget.Budget()
+    for scheme, (label, errs, prof_errs, *_rest) in results.items():
+        for k, x in enumerate(SAMPLE_TIMES):
+            if x >= JUDGED_FROM:
+                e = abs(float(errs[-1][k]))
+                bud.add(f"disk, {label}: |T/T_ref - 1| at t nu/a^2 = {x:g}", ns[-1], e, e, "analytic (Weber transform)", None)
+        bud.add(f"disk, {label}: relative L2 error of u_theta(r) at t = a^2/nu", ns[-1], prof_errs[-1], prof_errs[-1],
+                "analytic (Weber transform)", None)
     figs = []
-    drum_params = run_drum(case, exe, thr, variants, work, figs)
-    couette_params = run_couette(case, exe, thr, variants, work, figs)
+    drum_params = run_drum(case, exe, thr, variants, work, figs, bud)
+    couette_params = run_couette(case, exe, thr, variants, work, figs, bud)
+    variants.append(bud.variant(roundoff="not measured (it would repeat the finest runs)"))
 
     tt = np.geomspace(0.01, 1.0, 40)
     dense = reference(exe, "cylinder", times=list(tt), radii=[2.0])

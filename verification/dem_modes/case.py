@@ -218,6 +218,9 @@ def body(case):
                     double_floor=3 * r["N"] * budget.DOUBLE_EPS)
         bud.add(f"(b) {r['packing']}: |dt_blowup / dt_exact - 1|", r["N"], r["error"], 0.2 / 2**22,
                 "bisection resolution 0.2 / 2^22", "n/a: bisection of fixed-step runs")
+    for r in het_rows:
+        bud.add(f"(d) {r['packing']}: |dt_blowup / dt_exact - 1|", r["N"], r["error"], 0.2 / 2**22,
+                "bisection resolution 0.2 / 2^22", "n/a: bisection of fixed-step runs")
     for r in lf["rows"]:
         bud.add(f"(c) pair, dt = {r['fraction_of_critical']:g} x 2/omega: |omega_d / predicted - 1|", None, r["rel_dev"],
                 0.0, "exact: three-term recurrence (the figure is round-off)", None, double_floor=budget.DOUBLE_EPS)

@@ -59,6 +59,13 @@ def censored_time(t_level, t_end: float) -> dict:
 
 
 def analyse(run_dir: Path) -> dict:
+    return measure_run(run_dir)[0]
+
+
+def measure_run(run_dir: Path, window: float | None = None):
+    """analysis.json of the run, and its pipeline analysis (analysis/pipeline.py; None without
+    particle snapshots, e.g. a diverged run) for a caller that also draws it; window: the rate's
+    window W [s] (default: automatic)."""
     run_dir = Path(run_dir)
     meta = json.loads((run_dir / "het_meta.json").read_text())
     summary = json.loads((run_dir / "summary.json").read_text())
@@ -91,7 +98,7 @@ def analyse(run_dir: Path) -> dict:
     nu = float(((summary.get("scene") or {}).get("fluid") or {}).get("nu", 1e-6))
     a = None
     if run.snapshots:
-        a = analyse_run(run)
+        a = analyse_run(run, window=window)
     # times to the levels, censored at the end of the record
     for lv, key in ((0.25, "t25"), (0.5, "t50")):
         out[key] = censored_time(erosion.time_to_fraction(t, frac, lv), t_end)
@@ -159,7 +166,7 @@ def analyse(run_dir: Path) -> dict:
         out.update({"peak_rate": None, "fit_ok": False, "fit_reason": "no particle snapshots (diverged run)",
                     "k_d": None, "tau_c": None, "r2": None, "se_k_d": None, "rho_rate_t": None, "rho_D_t": None,
                     "end_rate_ratio": None, "near_hole_share": None, "max_reynolds": None})
-    return out
+    return out, a
 
 
 def judge_block(run, a, out: dict, u_over_c) -> dict:

@@ -37,7 +37,6 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
 import analyse_run  # noqa: E402
 from analysis import rundata, verdicts  # noqa: E402
-from analysis.pipeline import analyse_run as pipeline_run  # noqa: E402
 from harness import figures as hfig  # noqa: E402
 from harness import report as hreport  # noqa: E402
 from het_report import verdict_report as vrep  # noqa: E402
@@ -52,12 +51,16 @@ CASE = "het"
 TITLE = "Hole Erosion Test: piping erosion of a cohesive 2D disk packing (paper Figs. 4-7)"
 
 
-def _record(run_dir) -> dict:
-    """analysis.json of one run (the campaign's measurement); a run without a seed is its own sample."""
-    rec = analyse_run.analyse(Path(run_dir))
+def _measure(run_dir, window):
+    """One run measured once: its analysis.json record (the campaign's measurement; a run without a
+    seed is its own sample) and its pipeline analysis for the figures (a run without particle
+    snapshots is an input error here)."""
+    rec, a = analyse_run.measure_run(Path(run_dir), window=window)
+    if a is None:
+        raise rundata.RunDataError(f"{run_dir}: no particle snapshots (status {rec.get('status')})")
     if rec.get("seed") is None:
         rec["seed"] = 0
-    return rec
+    return rec, a
 
 
 def judged_rows(recs: list) -> list:
@@ -78,9 +81,9 @@ def judged_rows(recs: list) -> list:
 
 
 def build(run_dirs, extra_dirs, mode: str, window: float | None):
-    runs = [pipeline_run(rundata.load_run(d), window=window) for d in run_dirs]
-    runs.sort(key=lambda a: a.cohesion)
-    recs = [_record(d) for d in run_dirs]
+    measured = [_measure(d, window) for d in run_dirs]
+    recs = [rec for rec, _ in measured]
+    runs = sorted((a for _, a in measured), key=lambda a: a.cohesion)
     cohesions = sorted({r["C"] for r in recs})
     vs = verdicts.judge(recs)
     extra = [dict(extra_row(Path(d)), role="extra") for d in extra_dirs]

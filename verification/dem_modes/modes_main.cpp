@@ -137,12 +137,6 @@ std::unique_ptr<dem::Engine> build(const Packing& p) {
   return e;
 }
 
-std::unique_ptr<dem::Engine> build(const std::string& kind, int n, double ks_over_kn) {
-  Packing p;
-  p.kind = kind; p.n = n; p.ks_over_kn = ks_over_kn;
-  return build(p);
-}
-
 // Whether a run of the engine at dt grows: small pseudo-random velocities, `steps` steps; the
 // largest displacement over the last eighth of the run against that over the first eighth.
 bool grows(const Packing& p, double dt, int steps, double& ratio) {
@@ -219,7 +213,7 @@ nlohmann::json cmd_leapfrog(const Opts& o) {
   nlohmann::json rows = nlohmann::json::array();
   double omega = 0;
   for (double f : o.list("fractions", {0.05, 0.3, 0.6, 0.9, 0.99})) {
-    auto e = build("pair", 2, 0.4);
+    auto e = build(Packing{});  // the bonded pair, ks/kn = 0.4
     const double m = e->mass()[0], kn = material(0.4).kn_over_d * 2 * kR;
     omega = std::sqrt(2.0 * kn / m);  // normal mode of the pair: kn (1/m + 1/m) (equal masses)
     const double dt = f * 2.0 / omega;

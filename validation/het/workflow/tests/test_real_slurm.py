@@ -247,8 +247,20 @@ def test_faults_survived(cluster, tmp_path):
     runs_submitted = {t: sum(rc["rule"].startswith("run") and (rc["wildcards"] or {}).get("tag") == t for rc in records)
                       for t in (tag_a, tag_b)}
     # run A: the attempt stopped by Ctrl-C, the cancelled one, its resubmission (adopted, not
-    # submitted again); run B: the attempt stopped by Ctrl-C, the next one
-    assert runs_submitted == {tag_a: 3, tag_b: 2}, runs_submitted
+    # submitted again); run B: the attempt stopped by Ctrl-C, the next one, and a third only when that
+    # one ended on Slurm before the restarted campaign looked (so nothing was left to adopt) without
+    # Snakemake having recorded its end (killed first): its outputs are incomplete to Snakemake
+    assert runs_submitted[tag_a] == 3, runs_submitted
+    jobs_b = sorted((rc for rc in records if rc["rule"].startswith("run") and (rc["wildcards"] or {}).get("tag") == tag_b),
+                    key=lambda rc: rc["submitted"])
+    if runs_submitted[tag_b] == 3:
+        prev, last = jobs_b[1], jobs_b[2]
+        ended = Path(prev["exit"])
+        assert ended.is_file() and ended.read_text().strip() == "0" and ended.stat().st_mtime < t0, (prev, said(prev["jobid"]))
+        assert not any("adopted" in ln for ln in said(prev["jobid"])), said(prev["jobid"])
+        assert last["submitted"] >= t0, (last, t0)
+    else:
+        assert runs_submitted[tag_b] == 2, runs_submitted
     # the uninterrupted campaign, locally
     run_local([PY, str(HET / "case.py"), "--lbde", LBDE, "--reports", str(tmp_path / "local-reports"),
                "--mode", "reduced", "--work", str(tmp_path / "local"), "--cores", "2", "--config", *FAULT_CONFIG])

@@ -50,7 +50,11 @@ Thresholds
     Error budget (harness/budget.py; ASME V&V 20, Roache's GCI): every torque and octave RMS error
     with its discretization error (against the Richardson extrapolant; the finest Bouzidi torque:
     its GCI), its estimated iteration error and (Bouzidi) its round-off floor; iteration error
-    <= 1 % of the discretization error for every figure, round-off too.
+    <= 1 % of the discretization error for every figure, round-off too. The iteration error is also
+    measured: the Bouzidi runs R/h <= CARRY_MAX_N and the first simple octave repeated for twice their
+    steps (harness budget.carried_settings); the torque's change over the extra steps is within the
+    same allowance, and the solver's estimate is at least ESTIMATE_MIN_RATIO = 0.1 of that change
+    wherever it is above round-off (an estimate that understates the change is caught).
     Closed-box mass with rho0 and simple bounce-back: |change| <= MASS_LIMIT_RHO0_SIMPLE = 1e-10.
 """
 import concurrent.futures
@@ -84,6 +88,7 @@ TORQUE_TOL = 1e-8
 # density (the solver's default) is run beside them for comparison (item 3 of issue 30).
 WALL_DENSITY = "rho0"
 EXTRA_MAX_N = 20  # the round-off and local-density runs: Bouzidi R/h <= 20 (R/h = 40 would add ~2 x 4 min in full mode)
+CARRY_MAX_N = 10  # the carried runs (measured iteration error): Bouzidi R/h <= 10 and the first simple octave
 MASS_LIMIT_RHO0_SIMPLE = 1e-10  # |fluid mass change| over a run, rho0 form, simple bounce-back: round-off
 LABELS = {"bouzidi": "Bouzidi interpolated bounce-back", "simple": "simple bounce-back (Ladd)"}
 
@@ -112,8 +117,9 @@ REFERENCE = {
 CASE = Case("disk_torque", TITLE, REFERENCE, doc=__doc__, baseline=BASELINE)
 
 
-def run_one(case, scheme: str, n, wall: str = WALL_DENSITY, roundoff_of=None):
-    """One steady run; roundoff_of (a run): that run repeated with Omega x (1 + eps) and its step count."""
+def run_one(case, scheme: str, n, wall: str = WALL_DENSITY, roundoff_of=None, carry_of=None):
+    """One steady run; roundoff_of (a run): that run repeated with Omega x (1 + eps) and its step count;
+    carry_of (a run): that run repeated for budget.CARRY_FACTOR x its step count."""
     every = int(20 * n * n)  # ~2 decay times L^2 / (4 pi^2 nu) of the slowest box mode, in steps
     nx = int(round(8 * n))
     assert nx == 8 * n and nx % 2 == 0, n  # the disk centre on a cell centre of the lattice
@@ -126,20 +132,26 @@ def run_one(case, scheme: str, n, wall: str = WALL_DENSITY, roundoff_of=None):
         settings, unsets = budget.fixed_step_settings(roundoff_of, sc, settings)
         settings["particles.0.omega"] = sc["particles"][0]["omega"] * (1.0 + budget.ROUNDOFF_PERTURBATION)
         tag = "_roundoff"
+    elif carry_of is not None:
+        settings, unsets = budget.carried_settings(carry_of, runner.read_scene(SCENE), settings)
+        tag = "_carried"
     run = runner.run_scene(case.lbde, SCENE, case.work / f"{scheme}_{wall}" / f"N{n}{tag}", settings,
                            threads=case.threads or 1, load_fields=False, timeout_s=None, unsets=unsets)
     a = runner.read_csv(run.out / "hydro_forces.csv")
     return run, abs(float(a["torque"][-1])), float(np.hypot(a["fx"][-1], a["fy"][-1]))
 
 
-def run_sequence(case, scheme: str, ns: list, wall: str = WALL_DENSITY, roundoff_of=None):
+def run_sequence(case, scheme: str, ns: list, wall: str = WALL_DENSITY, roundoff_of=None, carry_of=None):
     """Steady torque |T| and net force |F| for each R/h; the runs. The runs are independent:
     LBDE_CASE_JOBS of them at a time (verification/run_all.py sets it for this long case), the
-    largest first. roundoff_of: the runs to repeat with a perturbed Omega (run_one)."""
+    largest first. roundoff_of: the runs to repeat with a perturbed Omega (run_one); carry_of: the
+    runs to carry on to budget.CARRY_FACTOR x their steps."""
     jobs = max(1, int(os.environ.get("LBDE_CASE_JOBS", "1")))
     of = dict(zip(ns, roundoff_of)) if roundoff_of is not None else {}
+    co = dict(zip(ns, carry_of)) if carry_of is not None else {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {n: pool.submit(run_one, case, scheme, n, wall, of.get(n)) for n in sorted(ns, reverse=True)}
+        futures = {n: pool.submit(run_one, case, scheme, n, wall, of.get(n), co.get(n))
+                   for n in sorted(ns, reverse=True)}
         done = [futures[n].result() for n in ns]
     return [d[0] for d in done], np.asarray([d[1] for d in done]), np.asarray([d[2] for d in done])
 
@@ -175,6 +187,13 @@ def body(case):
     _, t_ro, _ = run_sequence(case, "bouzidi", ns_x, roundoff_of=seq["bouzidi"][1][:len(ns_x)])
     local = {"bouzidi": (ns_x, *run_sequence(case, "bouzidi", ns_x, wall="local")),
              "simple": (octaves[0], *run_sequence(case, "simple", octaves[0], wall="local"))}
+    # the measured iteration error: runs carried on to CARRY_FACTOR x their steps
+    ns_c = {"bouzidi": [n for n in ns_b if n <= CARRY_MAX_N], "simple": octaves[0]}
+    carried = {}
+    for scheme, ns in ns_c.items():
+        by_n = dict(zip(seq[scheme][0], zip(seq[scheme][1], seq[scheme][2])))
+        _, t_c, _ = run_sequence(case, scheme, ns, carry_of=[by_n[n][0] for n in ns])
+        carried[scheme] = {n: abs(tc / by_n[n][1] - 1.0) for n, tc in zip(ns, t_c)}
 
     # Bouzidi: pair-wise orders and the Richardson extrapolant of the three finest resolutions.
     _, runs_b, t_b, _ = seq["bouzidi"]
@@ -236,14 +255,15 @@ def body(case):
         finest = k == len(ns_b) - 1
         bud.add(f"{LABELS['bouzidi']}: torque", n, float(tv), gci_b if finest else abs(tv / t_inf - 1.0),
                 "GCI of the three finest (Fs = 1.25)" if finest else "Richardson extrapolant",
-                iteration_error(r), abs(t_ro[k] / tv - 1.0) if k < len(t_ro) else None)
+                iteration_error(r), abs(t_ro[k] / tv - 1.0) if k < len(t_ro) else None,
+                measured=carried["bouzidi"].get(n))
     for n, r, tv in zip(ns_s, runs_s, t_s):
         bud.add(f"{LABELS['simple']}: torque", n, float(tv), abs(tv / t_inf - 1.0), "Bouzidi extrapolant",
-                iteration_error(r))
+                iteration_error(r), measured=carried["simple"].get(n))
     for k in range(len(octaves)):
         bud.add(f"{LABELS['simple']}: octave RMS error", octaves[k][0], rms[k], rms[k], "Bouzidi extrapolant",
                 max(iteration_error(r) for r in octave_runs[k]))  # an RMS moves by at most the largest change
-    thr += [bud.threshold(), bud.roundoff_threshold()]
+    thr += [bud.threshold(), bud.roundoff_threshold(), bud.measured_threshold(), bud.estimate_threshold()]
     variants.append(bud.variant(perturbation=f"{budget.ROUNDOFF_PERTURBATION:g} (Omega, Bouzidi runs)"))
 
     # ---- the moving-wall term's density: rho0 (the sequences) against the paper's local density ----
@@ -336,6 +356,10 @@ def body(case):
         "second differences, adds the period-2 amplitude and reports apart a constant drift (SCENE_KEYS.md); "
         "the iteration error of the error budget is that estimate plus the drift times the checks of the run. "
         "Round-off floor: the Bouzidi runs repeated with Omega x (1 + 1e-14) and the same step count.",
+        f"Measured iteration error: the Bouzidi runs R/h <= {CARRY_MAX_N} and the first simple octave carried on "
+        f"to {budget.CARRY_FACTOR} x their steps (fixed step count); the torque's change over the extra steps "
+        "is the iteration error the stop left, a drift included (columns 'iteration measured', "
+        "'measured / allowance' and 'estimate / measured' of the error budget).",
     ]
     case.parameters, case.variants, case.thresholds, case.notes = params, variants, thr, notes
 

@@ -34,6 +34,9 @@ ITERATION_FRACTION = 0.01  # ASME V&V 20 / Roy & Oberkampf: iteration error far 
 ROUNDOFF_PERTURBATION = 1e-14  # relative perturbation of the driving input of a round-off run (~45 ulp)
 DOUBLE_EPS = 2.220446049250313e-16  # IEEE 754 double machine epsilon (2^-52)
 TRANSIENT = "n/a: transient"  # iteration error of a transient figure: no iteration to a steady state
+CARRY_FACTOR = 2  # a carried run: the steady run repeated for this many times its step count
+ESTIMATE_MIN_RATIO = 0.1  # the solver's estimate may understate the measured remaining change by at most 10x
+MEASURED_FLOOR = 100 * 2.220446049250313e-16  # a measured change below ~100 ulp is round-off: no estimate judged
 
 
 def richardson(f_fine: float, f_medium: float, ratio: float, order: float) -> float:
@@ -77,7 +80,7 @@ class Budget:
 
     def add(self, figure: str, n, value: float, discretization: float, source: str, iteration: float | None,
             roundoff: float | None = None, floor: float = 0.0, exact: bool = False,
-            double_floor: float | None = None) -> dict:
+            double_floor: float | None = None, measured: float | None = None) -> dict:
         """One figure: its value, its discretization error (and where it comes from), its estimated
         iteration error, its round-off floor (None: not measured) and the absolute floor of its
         iteration allowance (for figures exact in exact arithmetic). exact: the figure is a deviation
@@ -88,7 +91,10 @@ class Budget:
         and the threshold leaves it out; a string: the same with that reason ("n/a: closed form").
         double_floor: for a figure that is itself round-off (an exact conservation, a symbol
         comparison), the double-precision floor it is compared with (e.g. DOUBLE_EPS x the number
-        of terms summed): the row shows figure / double floor."""
+        of terms summed): the row shows figure / double floor.
+        measured: the figure's change when its run is carried on to CARRY_FACTOR x its steps
+        (carried_settings), relative like the estimate: the iteration error measured, not
+        extrapolated; the row then shows it beside the estimate, against the allowance."""
         if iteration is None or isinstance(iteration, str):
             row = {"N": n, "figure": figure, "value": float(value), "discretization_error": float(discretization),
                    "discretization from": source, "iteration_error": iteration or TRANSIENT,
@@ -113,8 +119,31 @@ class Budget:
         if double_floor is not None:
             row["double floor"] = float(double_floor)
             row["figure / double floor"] = abs(float(value)) / double_floor
+        if measured is not None:
+            row[f"iteration measured (run carried to {CARRY_FACTOR}x)"] = float(measured)
+            row["measured / allowance"] = float(measured) / allowance if allowance > 0 else math.inf
+            row["estimate / measured"] = estimate / float(measured) if measured > MEASURED_FLOOR else None
         self.rows.append(row)
         return row
+
+    def measured_rows(self) -> list:
+        """The rows whose run was carried on (a measured iteration error)."""
+        return [r for r in self.steady_rows() if "measured / allowance" in r]
+
+    def measured_threshold(self) -> dict:
+        """The iteration error measured by carrying runs on, within the same allowance as the estimate."""
+        rows = self.measured_rows()
+        return th.at_most(f"error budget: max over {len(rows)} carried runs of the measured iteration error "
+                          f"(change over {CARRY_FACTOR}x the steps) / allowance",
+                          max((r["measured / allowance"] for r in rows), default=math.nan), 1.0)
+
+    def estimate_threshold(self) -> dict:
+        """The solver's estimate is honest: over the carried runs whose change is above round-off
+        (MEASURED_FLOOR), min of estimate / measured >= ESTIMATE_MIN_RATIO."""
+        v = [r["estimate / measured"] for r in self.measured_rows() if r["estimate / measured"] is not None]
+        return th.at_least(f"error budget: min over {len(v)} carried runs (change > {MEASURED_FLOOR:.2g}) of the "
+                           f"solver's iteration estimate / the measured change", min(v, default=math.nan),
+                           ESTIMATE_MIN_RATIO)
 
     def variant(self, name: str = "Error budget of the judged figures",
                 perturbation: str = f"{ROUNDOFF_PERTURBATION:g}", roundoff: str | None = None) -> dict:
@@ -157,6 +186,15 @@ def fixed_step_settings(run, scene: dict, settings: dict) -> tuple:
     s = {k: v for k, v in settings.items() if k not in STEADY_KEYS}
     s["run.steps"] = int(run.summary["steps"])
     return s, tuple(k for k in STEADY_KEYS if k.split(".", 1)[1] in scene.get("run", {}))
+
+
+def carried_settings(run, scene: dict, settings: dict, factor: int = CARRY_FACTOR) -> tuple:
+    """(settings, unsets) that repeat a steady run as a fixed-step run of factor x its step count:
+    its figure's change over the extra steps measures the iteration error the stop left (a constant
+    drift included: the extra steps are as many as the run took)."""
+    s, unsets = fixed_step_settings(run, scene, settings)
+    s["run.steps"] = factor * int(run.summary["steps"])
+    return s, unsets
 
 
 def l2_iteration_error(run, u_ref) -> float:

@@ -83,3 +83,29 @@ def test_transient_rows_say_so_and_stay_out_of_the_iteration_threshold():
     b.add("steady", 8, 1e-3, discretization=1e-3, source="analytic", iteration=2e-5)
     t = b.threshold()
     assert not t["pass"] and "over 1 figures" in t["name"] and abs(t["value"] - 2.0) < 1e-12
+
+
+def test_measured_iteration_error_judged_against_the_allowance_and_the_estimate():
+    b = budget.Budget()
+    b.add("torque N=5", 5, 1.0, discretization=1e-2, source="Richardson", iteration=5e-7, measured=5e-7)
+    b.add("torque N=10", 10, 1.0, discretization=3e-3, source="Richardson", iteration=2e-8, measured=1e-14)
+    b.add("torque N=20", 20, 1.0, discretization=1e-3, source="Richardson", iteration=1e-8)  # not carried
+    assert len(b.measured_rows()) == 2
+    m, e = b.measured_threshold(), b.estimate_threshold()
+    assert m["pass"] and abs(m["value"] - 5e-3) < 1e-15
+    assert e["pass"] and abs(e["value"] - 1.0) < 1e-12  # N=10's change is round-off: its ratio not judged
+    assert b.rows[1]["estimate / measured"] is None
+    # a run that had not settled: its change over the extra steps is 2 % of its discretization error
+    b.add("torque N=40", 40, 1.0, discretization=2.5e-4, source="GCI", iteration=1e-8, measured=5e-6)
+    assert not b.measured_threshold()["pass"]
+    assert not b.estimate_threshold()["pass"]  # the estimate understated that change 500x
+    assert abs(b.estimate_threshold()["value"] - 2e-3) < 1e-15
+
+
+def test_carried_settings_double_the_steps_of_a_steady_run():
+    class Run:
+        summary = {"steps": 3500}
+    s, unsets = budget.carried_settings(Run(), {"run": {"steady_tol": 1e-8, "check_every": 500}},
+                                        {"domain.nx": 40, "run.steady_quantity": "torque", "run.steady_tol": 1e-8})
+    assert s == {"domain.nx": 40, "run.steps": 2 * 3500}
+    assert set(unsets) == {"run.steady_tol", "run.check_every"}

@@ -133,7 +133,7 @@ class Budget:
     def measured_threshold(self) -> dict:
         """The iteration error measured by carrying runs on, within the same allowance as the estimate."""
         rows = self.measured_rows()
-        return th.at_most(f"error budget: max over {len(rows)} carried runs of the measured iteration error "
+        return th.at_most(f"error budget: max over {len(rows)} figures of carried runs of the measured iteration error "
                           f"(change over {CARRY_FACTOR}x the steps) / allowance",
                           max((r["measured / allowance"] for r in rows), default=math.nan), 1.0)
 
@@ -141,7 +141,7 @@ class Budget:
         """The solver's estimate is honest: over the carried runs whose change is above round-off
         (MEASURED_FLOOR), min of estimate / measured >= ESTIMATE_MIN_RATIO."""
         v = [r["estimate / measured"] for r in self.measured_rows() if r["estimate / measured"] is not None]
-        return th.at_least(f"error budget: min over {len(v)} carried runs (change > {MEASURED_FLOOR:.2g}) of the "
+        return th.at_least(f"error budget: min over {len(v)} figures of carried runs (change > {MEASURED_FLOOR:.2g}) of the "
                            f"solver's iteration estimate / the measured change", min(v, default=math.nan),
                            ESTIMATE_MIN_RATIO)
 

@@ -42,6 +42,9 @@ Thresholds (named constants below); N = ny = 8, 16, 32 (gate) and 64 (full)
     values), the estimated iteration error and the round-off floor side by side; iteration error
     <= max(1 % of the discretization error, FLUX_ITERATION_FLOOR = 1e-10 for the flux,
     1e-14 for the inlet) for every figure, and the round-off floor within the same allowance.
+    Every steady run is also carried on to twice its steps (budget.carried_settings): each figure's
+    change over the extra steps (its iteration error, measured) is within the same allowance, and
+    the solver's estimate is at least 0.1 of that change where it is above round-off.
 
 Steady state
     Both scenes stop on the column mass flux (run.steady_quantity = "column_flux",
@@ -188,7 +191,7 @@ def body(case):
     dp = sp["boundary"]["left"]["pressure"] - sp["boundary"]["right"]["pressure"]
     u_peak = sv["boundary"]["left"]["velocity"][0]
     ns = RESOLUTIONS[case.mode]
-    runs_p, runs_v, m_p, m_v, ro_p, ro_v = [], [], [], [], [], []
+    runs_p, runs_v, m_p, m_v, ro_p, ro_v, it_p, it_v = [], [], [], [], [], [], [], []
     eps = budget.ROUNDOFF_PERTURBATION
     p_left, p_right = sp["boundary"]["left"]["pressure"], sp["boundary"]["right"]["pressure"]
 
@@ -198,30 +201,35 @@ def body(case):
     for n in ns:
         h = height / n
         settings = {"domain.ny": n}
-        for dp_n, tag in ((dp, ""), (dp * (1.0 + EPS_DP), "_roundoff")):
+        # each run, then (round-off) the same run with its driving input perturbed by eps and the same
+        # step count, and (carried) the same run for budget.CARRY_FACTOR x its steps: the figures'
+        # change over the extra steps is their iteration error, measured
+        for dp_n, tag in ((dp, ""), (dp * (1.0 + EPS_DP), "_roundoff"), (dp, "_carried")):
             p0, grad = initial_pressure(dp_n, int(round(lx / h)), h)
             s = {**settings, "fluid.pressure": p0, "fluid.pressure_gradient": grad,
                  "boundary.left.pressure": p_right + dp_n}
             unsets = ()
-            if tag:  # the same run with dP perturbed by eps and the same step count: round-off
-                s, unsets = budget.fixed_step_settings(runs_p[-1], sp, s)
+            if tag:
+                s, unsets = (budget.fixed_step_settings if tag == "_roundoff" else budget.carried_settings)(
+                    runs_p[-1], sp, s)
             r = runner.run_scene(case.lbde, SCENE_P, case.work / "pressure" / f"N{n}{tag}", s,
                                  threads=case.threads, unsets=unsets)
             m = measure_pressure(r, dp_n, rho0, nu, height)
             if tag:
-                ro_p.append(roundoff(m_p[-1], m))
+                (ro_p if tag == "_roundoff" else it_p).append(roundoff(m_p[-1], m))
             else:
                 runs_p.append(r)
                 m_p.append(m)
-        for u_n, tag in ((u_peak, ""), (u_peak * (1.0 + eps), "_roundoff")):
+        for u_n, tag in ((u_peak, ""), (u_peak * (1.0 + eps), "_roundoff"), (u_peak, "_carried")):
             s, unsets = {**settings, "boundary.left.velocity": [u_n, 0.0]}, ()
             if tag:
-                s, unsets = budget.fixed_step_settings(runs_v[-1], sv, s)
+                s, unsets = (budget.fixed_step_settings if tag == "_roundoff" else budget.carried_settings)(
+                    runs_v[-1], sv, s)
             r = runner.run_scene(case.lbde, SCENE_V, case.work / "velocity" / f"N{n}{tag}", s,
                                  threads=case.threads, unsets=unsets)
             m = measure_velocity(r, u_n, height)
             if tag:
-                ro_v.append(roundoff(m_v[-1], m))
+                (ro_v if tag == "_roundoff" else it_v).append(roundoff(m_v[-1], m))
             else:
                 runs_v.append(r)
                 m_v.append(m)
@@ -255,23 +263,25 @@ def body(case):
     ]
     bud = budget.Budget()
     exact = "exact: 0 (the steady scheme conserves mass node by node)"
-    for n, m, ro in zip(ns, m_p, ro_p):
+    for n, m, ro, it in zip(ns, m_p, ro_p, it_p):
         bud.add("(a) relative L2 error of u_x at lx/2", n, m["error"], m["error"], "analytic (plane Poiseuille)",
-                m["iteration_error_u"], ro.get("error"))
+                m["iteration_error_u"], ro.get("error"), measured=it.get("error"))
         bud.add("(a) column mass-flux deviation", n, m["flux_dev"], 0.0, exact, m["iteration_error_flux"],
-                ro.get("flux_dev"), floor=FLUX_ITERATION_FLOOR)
-    for n, m, ro in zip(ns, m_v, ro_v):
+                ro.get("flux_dev"), floor=FLUX_ITERATION_FLOOR, measured=it.get("flux_dev"))
+    for n, m, ro, it in zip(ns, m_v, ro_v, it_v):
         bud.add("(b) relative L2 error of u_x at lx/2", n, m["error"], m["error"], "analytic (parabola)",
-                m["iteration_error_u"], ro.get("error"))
+                m["iteration_error_u"], ro.get("error"), measured=it.get("error"))
         bud.add("(b) relative L2 error at the outlet-adjacent column", n, m["err_outlet_adjacent"],
-                m["err_outlet_adjacent"], "analytic (parabola)", m["iteration_error_u"], ro.get("err_outlet_adjacent"))
+                m["err_outlet_adjacent"], "analytic (parabola)", m["iteration_error_u"], ro.get("err_outlet_adjacent"),
+                measured=it.get("err_outlet_adjacent"))
         bud.add("(b) inlet column max|u_x - imposed| / U", n, m["inlet_ux_err"], 0.0,
                 "exact: 0 (imposed at every step)", 0.0, ro.get("inlet_ux_err"), floor=0.01 * INLET_LIMIT)
         bud.add("(b) column mass-flux deviation, final fields", n, m["flux_dev"], 0.0, exact,
-                m["iteration_error_flux"], ro.get("flux_dev"), floor=FLUX_ITERATION_FLOOR)
+                m["iteration_error_flux"], ro.get("flux_dev"), floor=FLUX_ITERATION_FLOOR, measured=it.get("flux_dev"))
         bud.add("(b) column mass-flux deviation, two-step mean", n, m["flux_dev_mean2"], 0.0, exact,
-                m["iteration_error_flux_mean2"], ro.get("flux_dev_mean2"), floor=FLUX_ITERATION_FLOOR)
-    thr += [bud.threshold(), bud.roundoff_threshold()]
+                m["iteration_error_flux_mean2"], ro.get("flux_dev_mean2"), floor=FLUX_ITERATION_FLOOR,
+                measured=it.get("flux_dev_mean2"))
+    thr += [bud.threshold(), bud.roundoff_threshold(), bud.measured_threshold(), bud.estimate_threshold()]
     variants.append(bud.variant(perturbation=f"{EPS_DP:.3g} (dP, variant a), {eps:g} (U, variant b)"))
     k = 1 if len(ns) > 1 else 0
     rp, rv = runs_p[k], runs_v[k]

@@ -74,7 +74,7 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
     """Snakemake in a subprocess; a progress line (runs done / total, ETA) every PROGRESS_EVERY s."""
     work.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
-    (work / "campaign_times.json").write_text(json.dumps({"start": t0, "mode": mode, "cores": cores}))
+    campaign.start_invocation(work, mode, cores, t0)
     camp = load_campaign(mode, extra, cores)
     cfg = camp.cfg
     cmd = snakemake_cmd(lbde, work, reports, mode, cores, profile, extra, JOBS_GIVEN)
@@ -93,6 +93,7 @@ def run_campaign(lbde: str, work: Path, reports: Path, mode: str, cores: int, pr
             except subprocess.TimeoutExpired:
                 print(campaign.progress(camp, work, time.time() - t0), flush=True)
     print(campaign.progress(camp, work, time.time() - t0), flush=True)
+    campaign.end_invocation(work)
     print(f"[het campaign] snakemake exit {proc.returncode} after {time.time() - t0:.0f} s", flush=True)
     return proc.returncode
 

@@ -15,7 +15,6 @@ the pipeline's (every run analysed, every run ok or diverged), never a finding's
 from __future__ import annotations
 
 import argparse
-import datetime as _dt
 import json
 import math
 import os
@@ -445,13 +444,7 @@ def build(work: Path, cfg: dict):
     # runtime and machine
     walls = [r["wall_time_s"] or 0.0 for r in runs.values()]
     ms = [r["ms_per_step"] for r in runs.values() if r.get("ms_per_step")]
-    times_file = work / "campaign_times.json"
-    elapsed = None
-    if times_file.is_file():
-        try:
-            elapsed = _dt.datetime.now().timestamp() - float(json.loads(times_file.read_text())["start"])
-        except (ValueError, KeyError):
-            elapsed = None
+    elapsed, pieces = campaign_mod.campaign_elapsed(work)
     cores = cfg.get("cores")
     tally = vrep.tally_line(vs)
     fh, frows = vrep.findings_table(vs)
@@ -495,7 +488,9 @@ def build(work: Path, cfg: dict):
             "low-Mach regime)." if ma_all else "")
     top += [("p", num + (f" Sample-to-sample spread: {spread}." if spread else "")),
             ("p", f"Runtime: {len(runs)} runs, {sum(walls) / 60:.1f} min of run wall time in total"
-                  + (f", campaign elapsed {elapsed / 60:.1f} min" if elapsed else "")
+                  + (f", campaign elapsed {elapsed / 60:.1f} min" + (
+                      f" over {pieces} invocations (each from its start to its end, or to the last run "
+                      "that finished in it)" if pieces > 1 else "") if elapsed else "")
                   + (f" on {cores} core(s)" if cores else "")
                   + (f"; {np.mean(ms):.2f} ms per LB step on average (one thread per run)" if ms else "")
                   + f". Machine: {machine()}." + _emptied_note(runs))]

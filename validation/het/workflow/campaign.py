@@ -325,6 +325,60 @@ def load_config(files) -> dict:
     return cfg
 
 
+TIMES_FILE = "campaign_times.json"  # WORK/campaign_times.json: the campaign's invocations (case.py)
+
+
+def start_invocation(work: Path, mode: str, cores: int, now: float | None = None) -> None:
+    """Append this invocation of the campaign to WORK/campaign_times.json: a campaign of many
+    hours runs in pieces (stopped, resumed with the same command), and its wall time is the sum of
+    the pieces. A file of another mode (or unreadable) starts the list afresh; a file of the former
+    one-invocation form {"start": ...} becomes its first piece."""
+    f = work / TIMES_FILE
+    pieces: list = []
+    try:
+        old = json.loads(f.read_text())
+        if old.get("mode") == mode:
+            pieces = list(old.get("pieces") or [{"start": float(old["start"]), "cores": old.get("cores")}])
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        pieces = []
+    t = time.time() if now is None else float(now)
+    pieces.append({"start": t, "cores": cores})
+    f.write_text(json.dumps({"start": t, "mode": mode, "cores": cores, "pieces": pieces}))
+
+
+def end_invocation(work: Path, now: float | None = None) -> None:
+    """The end of the invocation start_invocation appended (its Snakemake has returned)."""
+    f = work / TIMES_FILE
+    try:
+        d = json.loads(f.read_text())
+        d["pieces"][-1]["end"] = time.time() if now is None else float(now)
+    except (OSError, ValueError, KeyError, IndexError, TypeError):
+        return
+    f.write_text(json.dumps(d))
+
+
+def campaign_elapsed(work: Path) -> tuple[float | None, int]:
+    """(wall time of the campaign over its invocations in s, number of invocations); (None, 0)
+    without a record. Each piece counts from its start to its end, or, for a piece without one
+    (killed, or the one still running while its report is written), to the last run that finished
+    within it (the newest runs/*/het_meta.json before the next piece's start)."""
+    try:
+        d = json.loads((work / TIMES_FILE).read_text())
+        pieces = d.get("pieces") or [{"start": float(d["start"])}]
+        starts = [float(p["start"]) for p in pieces]
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None, 0
+    metas = [m.stat().st_mtime for m in (work / "runs").glob("*/het_meta.json")]
+    total = 0.0
+    for i, (p, t0) in enumerate(zip(pieces, starts)):
+        nxt = starts[i + 1] if i + 1 < len(starts) else math.inf
+        end = p.get("end")
+        if end is None:
+            end = max((m for m in metas if t0 <= m < nxt), default=t0)
+        total += max(0.0, min(float(end), nxt) - t0)
+    return total, len(pieces)
+
+
 def _steps_run(summary: dict) -> float | None:
     """LB steps a finished run made: summary.json's count, or the step a diverged run stopped at."""
     if summary.get("steps"):

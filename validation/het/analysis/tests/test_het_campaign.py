@@ -166,3 +166,28 @@ def test_progress_expects_unstarted_runs_to_end_as_early_as_the_finished_ones(tm
     bound = 2 * n * 2e-3 / 2 / 60
     assert f"ETA {eta_min:.1f} min" in line and "ran 50 % of their planned steps" in line, line
     assert f"at most {bound:.1f} min" in line, line
+
+
+def test_campaign_elapsed_sums_its_invocations(tmp_path):
+    """A campaign run in pieces (stopped, resumed): its wall time is the sum of the pieces; a piece
+    without an end (killed) counts to the last run that finished in it; another mode starts afresh."""
+    import json
+    import os
+    assert campaign.campaign_elapsed(tmp_path) == (None, 0)
+    # the former one-invocation record, whose campaign was killed: its last run finished at 1300
+    (tmp_path / campaign.TIMES_FILE).write_text(json.dumps({"start": 1000.0, "mode": "full", "cores": 2}))
+    runs = tmp_path / "runs"
+    for tag, t in (("a", 1200.0), ("b", 1300.0), ("c", 5600.0)):
+        (runs / tag).mkdir(parents=True)
+        (runs / tag / "het_meta.json").write_text("{}")
+        os.utime(runs / tag / "het_meta.json", (t, t))
+    assert campaign.campaign_elapsed(tmp_path) == (5600.0 - 1000.0, 1)  # one piece: to its newest run
+    campaign.start_invocation(tmp_path, "full", 2, now=5000.0)
+    assert campaign.campaign_elapsed(tmp_path) == (300.0 + 600.0, 2)  # the second piece runs: to run c
+    campaign.end_invocation(tmp_path, now=5900.0)
+    assert campaign.campaign_elapsed(tmp_path) == (300.0 + 900.0, 2)
+    d = json.loads((tmp_path / campaign.TIMES_FILE).read_text())
+    assert d["mode"] == "full" and d["start"] == 5000.0 and [p["start"] for p in d["pieces"]] == [1000.0, 5000.0]
+    campaign.start_invocation(tmp_path, "reduced", 2, now=7000.0)  # another mode: a new campaign
+    campaign.end_invocation(tmp_path, now=7010.0)
+    assert campaign.campaign_elapsed(tmp_path) == (10.0, 1)

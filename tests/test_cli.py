@@ -58,3 +58,19 @@ def test_unset_switches_the_run_mode_and_mean_fields(lbde, tmp_path):
     assert (out / "fields_mean.csv").exists()
     r = run(lbde, "run", scene, "--out", out, "--unset", "run.nothing")
     assert r.returncode == 2 and "key 'run.nothing': --unset: the scene has no such key" in r.stderr
+
+
+def test_diverged_run_states_where_and_its_wall_time(lbde, tmp_path):
+    """A run stopped as diverged (exit 3): summary.json says where, and how long it ran (a campaign's
+    measured time counts its diverged runs too)."""
+    import pathlib
+    box = pathlib.Path(__file__).resolve().parents[1] / "verification" / "stability" / "disk_box.toml"
+    import tomllib
+    sc = tomllib.loads(box.read_text())
+    c = 3.0 * sc["fluid"]["nu"] / ((sc["collision"]["lambda"] - 0.5) * sc["domain"]["h"])  # C = h/dt
+    out = tmp_path / "out"
+    r = run(lbde, "run", box, "--out", out, "--set", f"particles.0.velocity=[{0.09 * c!r}, 0.0]")
+    assert r.returncode == 3, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "diverged" and "left the lattice" in s["failure"]["message"]
+    assert isinstance(s["wall_time_s"], float) and s["wall_time_s"] > 0.0

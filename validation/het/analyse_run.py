@@ -73,7 +73,10 @@ def measure_run(run_dir: Path, window: float | None = None):
     out = {"tag": meta.get("tag", run_dir.name), "seed": meta.get("seed"), "C": float(meta["cohesion_over_d"]),
            "dP": float(meta["dP"]), "T": float(meta["T"]), "variant": meta.get("variant", "base"),
            "status": status, "h": _num(meta.get("h")), "resumed": meta.get("resumed", False),
-           "wall_time_s": _num(summary.get("wall_time_s")), "steps": summary.get("steps"),
+           # the solver's wall time, or (a diverged run of an lbde before it wrote one) the job's own,
+           # measured by the campaign (het_meta.json)
+           "wall_time_s": _num(summary["wall_time_s"] if summary.get("wall_time_s") is not None
+                               else meta.get("wall_time_s")), "steps": summary.get("steps"),
            "dem_steps": summary.get("dem_steps"),
            "local_damping": _num(meta.get("local_damping")), "radius_factor": _num(meta.get("radius_factor"))}
     sc = summary.get("scene") or {}

@@ -103,3 +103,17 @@ def test_emptied_adaptive_run_continues_in_time():
     assert t[-1] == pytest.approx(0.02)
     assert np.all(np.asarray(out["removed_mass"])[3:] == 0.3)
     assert np.all(np.isnan(np.asarray(out["max_mach"])[3:]))
+
+
+def test_wall_time_from_the_job_when_the_summary_has_none(tmp_path):
+    """A diverged run of an older lbde wrote no wall_time_s: the campaign's job time (het_meta.json)
+    counts instead, so the report's measured time includes it; the solver's own wins when present."""
+    p = make_fake_run(tmp_path / "r", t_end=3.0, k_d=200.0)
+    m = json.loads((p / "het_meta.json").read_text())
+    m.update(T=3.0, seed=7, tag="r", wall_time_s=87.5)
+    (p / "het_meta.json").write_text(json.dumps(m))
+    assert analyse_run.analyse(p)["wall_time_s"] == 12.5  # summary.json's (fake_run)
+    s = json.loads((p / "summary.json").read_text())
+    del s["wall_time_s"]
+    (p / "summary.json").write_text(json.dumps(s))
+    assert analyse_run.analyse(p)["wall_time_s"] == 87.5

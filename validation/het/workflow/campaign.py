@@ -194,8 +194,8 @@ def run_sets(spec: dict, sample: dict, checkpoint_minutes: float = 0.0) -> list:
             f"boundary.left.pressure={dP!r}", f"fluid.pressure={dP!r}",
             f"fluid.pressure_gradient=[{-dP / l!r}, 0.0]", f"run.time={spec['T']!r}",
             *run_het.geometry_sets(sample), "output.vtk=false"]
-    if not spec.get("fields"):
-        sets.append("output.fields_csv=false")
+    if not spec.get("fields"):  # neither the final fields nor their snapshots (14 MB each at the full mode's grid)
+        sets += ["output.fields_csv=false", "output.fields_csv_every=0"]
     if checkpoint_minutes:  # not part of the spec: changing it neither reruns nor stops a resume
         sets.append(f"output.checkpoint_minutes={float(checkpoint_minutes)!r}")
     return sets + list(spec.get("extra_sets") or []) + list(spec["sets"])

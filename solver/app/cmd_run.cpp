@@ -1,7 +1,6 @@
 // `lbde run`: read the scene, build the model it declares, run it, write the outputs and summary.json.
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -154,14 +153,12 @@ int cmd_run(const CliArgs& args) {
   };
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  const double wall_before = state.res.wall_time_s;  // a resumed run: its earlier attempts' wall time
-  const auto loop_start = std::chrono::steady_clock::now();
   try {
     sim::run_loop(*model, sc.run, reporters, opt, state);
   } catch (const sim::Diverged& d) {
     std::fprintf(stderr, "lbde: error: %s: %s\n", sc.file.c_str(), d.what());
     summary["status"] = "diverged";
-    summary["wall_time_s"] = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+    summary["wall_time_s"] = state.res.wall_time_s;  // up to the divergence (sim/run_loop.cpp)
     summary["failure"] = {{"step", d.step}, {"where", d.where}, {"message", d.what()}, {"quantity", d.quantity},
                           {"suggestion", d.suggestion}, {"kind", d.kind}, {"index", d.index}, {"other", d.other},
                           {"value", std::isfinite(d.value) ? nlohmann::json(d.value) : nlohmann::json(nullptr)}};

@@ -240,59 +240,64 @@ RunResult run_loop(Model& model, const scene::RunSpec& run, const std::vector<st
   ProgressReport progress(opt, "");
   double dt_before = model.dt();  // a change of the LB step (adaptive runs) rescales the steady check's fields
   SteadyMonitor& monitor = st.monitor;  // run.steady_quantity: what the steady check stops on
-  while (!done() && !st.main_done) {
-    const auto ts = Clock::now();
-    try {
-      model.step();
-    } catch (const dem::DivergenceError& e) {
-      static const char* kinds[] = {"particle", "contact", "wall_contact", "system"};
-      // A non-finite hydrodynamic load is the fluid diverging around a disk in the LB step being
-      // taken: the fluid's step and remedy.
-      const bool fluid = dynamic_cast<const coupling::FluidLoadDiverged*>(&e) != nullptr;
-      Diverged d(fluid ? model.steps() + 1 : e.step(), (fluid ? "fluid around " : "discrete elements: ") + e.object(),
-                 e.what(), fluid ? kFluidRemedy : "lower the DE step (coupling.substeps up, or dem.dt down) or the loading");
-      d.kind = kinds[static_cast<int>(e.where())];
-      d.index = e.index();
-      d.other = e.other();
-      d.quantity = e.quantity();
-      d.value = e.value();
-      throw d;
-    }
-    res.step_time_s += seconds_since(ts);
-    if (opt.after_step) opt.after_step();
-    if (check && model.dt() != dt_before) rescale_kept(st, model.dt() / dt_before);
-    dt_before = model.dt();
-    const long long s = model.steps();
-    bool last = done();
-    if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);
-    check_disks(model, res);  // every step: O(disks), negligible against the LB step
-    if (model.emptied()) last = true;  // run.stop_when_empty: no free disk left, nothing can move any more
-    if (check) monitor.observe(model, s);
-    if (check && s % check == 0) {
-      model.fluid()->fields(now);
-      res.residual = steady_residual(now, st.prev1, st.prev2, st.before, res.period2);
-      std::swap(now, st.before);
-      if (!std::isfinite(res.residual)) check_state(model);
-      const bool steady = monitor.check(res.residual, res.period2, run.steady_tol);
-      res.steady = monitor.estimate(), res.steady_fields = monitor.fields_estimate();
-      if (steady) {
-        res.converged = true;
-        last = true;
+  try {
+    while (!done() && !st.main_done) {
+      const auto ts = Clock::now();
+      try {
+        model.step();
+      } catch (const dem::DivergenceError& e) {
+        static const char* kinds[] = {"particle", "contact", "wall_contact", "system"};
+        // A non-finite hydrodynamic load is the fluid diverging around a disk in the LB step being
+        // taken: the fluid's step and remedy.
+        const bool fluid = dynamic_cast<const coupling::FluidLoadDiverged*>(&e) != nullptr;
+        Diverged d(fluid ? model.steps() + 1 : e.step(), (fluid ? "fluid around " : "discrete elements: ") + e.object(),
+                   e.what(), fluid ? kFluidRemedy : "lower the DE step (coupling.substeps up, or dem.dt down) or the loading");
+        d.kind = kinds[static_cast<int>(e.where())];
+        d.index = e.index();
+        d.other = e.other();
+        d.quantity = e.quantity();
+        d.value = e.value();
+        throw d;
       }
+      res.step_time_s += seconds_since(ts);
+      if (opt.after_step) opt.after_step();
+      if (check && model.dt() != dt_before) rescale_kept(st, model.dt() / dt_before);
+      dt_before = model.dt();
+      const long long s = model.steps();
+      bool last = done();
+      if (fluid && (s % run.divergence_every == 0 || last)) check_state(model);
+      check_disks(model, res);  // every step: O(disks), negligible against the LB step
+      if (model.emptied()) last = true;  // run.stop_when_empty: no free disk left, nothing can move any more
+      if (check) monitor.observe(model, s);
+      if (check && s % check == 0) {
+        model.fluid()->fields(now);
+        res.residual = steady_residual(now, st.prev1, st.prev2, st.before, res.period2);
+        std::swap(now, st.before);
+        if (!std::isfinite(res.residual)) check_state(model);
+        const bool steady = monitor.check(res.residual, res.period2, run.steady_tol);
+        res.steady = monitor.estimate(), res.steady_fields = monitor.fields_estimate();
+        if (steady) {
+          res.converged = true;
+          last = true;
+        }
+      }
+      if (check && !last) keep_previous(model, s, check, st);
+      const bool stopping = !last && stop_requested(opt);
+      for (auto& r : reporters) r->observe(model, last);
+      if (!last && (ckpt.due(s) || (stopping && opt.checkpoint))) checkpoint();
+      if (stopping) {  // the interrupted run's outputs end with its final state
+        res.interrupted = true;
+        last = true;
+        for (auto& r : reporters) r->observe(model, true);
+      }
+      if (!last && progress.due())
+        progress.show(s, total(), model.time(), double(s) / res.step_time_s,
+                      check ? "  residual " + std::to_string(res.residual) : "");
+      if (last) break;
     }
-    if (check && !last) keep_previous(model, s, check, st);
-    const bool stopping = !last && stop_requested(opt);
-    for (auto& r : reporters) r->observe(model, last);
-    if (!last && (ckpt.due(s) || (stopping && opt.checkpoint))) checkpoint();
-    if (stopping) {  // the interrupted run's outputs end with its final state
-      res.interrupted = true;
-      last = true;
-      for (auto& r : reporters) r->observe(model, true);
-    }
-    if (!last && progress.due())
-      progress.show(s, total(), model.time(), double(s) / res.step_time_s,
-                    check ? "  residual " + std::to_string(res.residual) : "");
-    if (last) break;
+  } catch (const Diverged&) {  // the diverged run's summary states how long it ran
+    res.wall_time_s = wall0 + seconds_since(t0);
+    throw;
   }
   progress.end();
   if (!res.interrupted) st.main_done = true;

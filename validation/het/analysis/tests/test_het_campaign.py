@@ -198,17 +198,11 @@ def test_runs_without_fields_write_no_field_snapshots():
     scene's snapshots (output.fields_csv_every; 14 MB each at the full mode's grid, ~0.2-1 GB per
     run, which filled a disk in the 246-run full campaign)."""
     c = camp("full.yaml")
-    sample = {"l": 0.03, "particles_csv": "p.csv", "x_in": 0.005, "x_out": 0.025, "H": 0.01}
+    sample = {"l": 0.03, "H": 0.01, "r_max": 3.3e-4, "particles_csv": "p.csv", "x_in": 0.005, "x_out": 0.025}
     with_fields = [t for t in c.runs if c.runs[t]["fields"]]
     without = [t for t in c.runs if not c.runs[t]["fields"]]
     assert with_fields and without
-    import run_het
-    geometry = run_het.geometry_sets
-    run_het.geometry_sets = lambda s: []  # the stations of a real sample are not needed here
-    try:
-        sets_off = campaign.run_sets(c.runs[without[0]], sample)
-        sets_on = campaign.run_sets(c.runs[with_fields[0]], sample)
-    finally:
-        run_het.geometry_sets = geometry
+    sets_off = campaign.run_sets(c.runs[without[0]], sample)
+    sets_on = campaign.run_sets(c.runs[with_fields[0]], sample)
     assert "output.fields_csv=false" in sets_off and "output.fields_csv_every=0" in sets_off
     assert not any(s.startswith("output.fields_csv") for s in sets_on)

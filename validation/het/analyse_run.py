@@ -76,7 +76,9 @@ def measure_run(run_dir: Path, window: float | None = None):
            # the solver's wall time, or (a diverged run of an lbde before it wrote one) the job's own,
            # measured by the campaign (het_meta.json)
            "wall_time_s": _num(summary["wall_time_s"] if summary.get("wall_time_s") is not None
-                               else meta.get("wall_time_s")), "steps": summary.get("steps"),
+                               else meta.get("wall_time_s")),
+           # LB steps made: a diverged run's up to the step it diverged at (summary.json failure.step)
+           "steps": summary.get("steps") or (summary.get("failure") or {}).get("step"),
            "dem_steps": summary.get("dem_steps"),
            "local_damping": _num(meta.get("local_damping")), "radius_factor": _num(meta.get("radius_factor"))}
     sc = summary.get("scene") or {}

@@ -597,7 +597,7 @@ def build(work: Path, cfg: dict):
     blocks += [("h2", "Performance"),
                ("table", ["run", "status", "resumed", "wall time [s]", "LB steps", "ms per LB step"],
                 [[t, r["status"], "yes" if r.get("resumed") else "no", _f(r.get("wall_time_s"), ".4g"),
-                  r.get("steps"), _f(r.get("ms_per_step"))] for t, r in sorted(runs.items())]),
+                  _f(r.get("steps"), ".0f"), _f(r.get("ms_per_step"))] for t, r in sorted(runs.items())]),
                ("h2", "Method"),
                ("p", "Each run is one `lbde run --threads 1` of validation/het/scene.toml on the drilled "
                      "packing of its seed (pack.py, run_het.py); the campaign is a Snakemake workflow "

@@ -117,3 +117,19 @@ def test_wall_time_from_the_job_when_the_summary_has_none(tmp_path):
     del s["wall_time_s"]
     (p / "summary.json").write_text(json.dumps(s))
     assert analyse_run.analyse(p)["wall_time_s"] == 87.5
+
+
+def test_a_diverged_run_counts_the_steps_it_made(tmp_path):
+    """A diverged run's summary.json has no steps count, only the step it diverged at: that is the
+    run's LB steps (the report's performance table and ms per step), never None."""
+    p = make_fake_run(tmp_path / "r", t_end=3.0, k_d=200.0)
+    m = json.loads((p / "het_meta.json").read_text())
+    m.update(T=3.0, seed=7, tag="r")
+    (p / "het_meta.json").write_text(json.dumps(m))
+    s = json.loads((p / "summary.json").read_text())
+    steps = s.pop("steps")
+    s.update(status="diverged", failure={"step": steps // 2, "kind": "node"})
+    (p / "summary.json").write_text(json.dumps(s))
+    out = analyse_run.analyse(p)
+    assert out["steps"] == steps // 2
+    assert out["ms_per_step"] == pytest.approx(1000.0 * 12.5 / (steps // 2))

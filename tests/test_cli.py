@@ -2,6 +2,8 @@
 promised output; --set reaches nested keys."""
 import csv
 import json
+import pathlib
+import tomllib
 
 from conftest import run
 from test_bad_input import GOOD
@@ -63,9 +65,7 @@ def test_unset_switches_the_run_mode_and_mean_fields(lbde, tmp_path):
 def test_diverged_run_states_where_and_its_wall_time(lbde, tmp_path):
     """A run stopped as diverged (exit 3): summary.json says where, and how long it ran (a campaign's
     measured time counts its diverged runs too)."""
-    import pathlib
     box = pathlib.Path(__file__).resolve().parents[1] / "verification" / "stability" / "disk_box.toml"
-    import tomllib
     sc = tomllib.loads(box.read_text())
     c = 3.0 * sc["fluid"]["nu"] / ((sc["collision"]["lambda"] - 0.5) * sc["domain"]["h"])  # C = h/dt
     out = tmp_path / "out"

@@ -34,6 +34,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parents[1] / "verification"))
 from analysis import erosion, measure, rundata  # noqa: E402
+import run_het  # noqa: E402
 from analysis.pipeline import analyse_run  # noqa: E402
 
 GRID_POINTS = 201  # points of the uniform time grid of the series
@@ -77,8 +78,7 @@ def measure_run(run_dir: Path, window: float | None = None):
            # measured by the campaign (het_meta.json)
            "wall_time_s": _num(summary["wall_time_s"] if summary.get("wall_time_s") is not None
                                else meta.get("wall_time_s")),
-           # LB steps made: a diverged run's up to the step it diverged at (summary.json failure.step)
-           "steps": summary.get("steps") or (summary.get("failure") or {}).get("step"),
+           "steps": run_het.steps_made(summary),  # a diverged run's up to the step it diverged at
            "dem_steps": summary.get("dem_steps"),
            "local_damping": _num(meta.get("local_damping")), "radius_factor": _num(meta.get("radius_factor"))}
     sc = summary.get("scene") or {}

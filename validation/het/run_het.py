@@ -66,6 +66,16 @@ def lbde_run(lbde, scene, out, sets=(), unsets=(), threads=None, progress=None, 
     return time.time() - t0
 
 
+def steps_made(summary: dict) -> float | None:
+    """LB steps an `lbde run` made, from its summary.json: the count, or the step a diverged run
+    stopped at (failure.step; a diverged run writes no count); None when neither is there."""
+    if summary.get("steps"):
+        return float(summary["steps"])
+    failure = summary.get("failure")
+    step = failure.get("step") if isinstance(failure, dict) else None
+    return float(step) if step else None
+
+
 def run_status(out: Path) -> str | None:
     """status of a finished run's summary.json (None without one)."""
     try:

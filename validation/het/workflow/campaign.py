@@ -379,15 +379,6 @@ def campaign_elapsed(work: Path) -> tuple[float | None, int]:
     return total, len(pieces)
 
 
-def _steps_run(summary: dict) -> float | None:
-    """LB steps a finished run made: summary.json's count, or the step a diverged run stopped at."""
-    if summary.get("steps"):
-        return float(summary["steps"])
-    failure = summary.get("failure")
-    step = failure.get("step") if isinstance(failure, dict) else None
-    return float(step) if step else None
-
-
 def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
     """One line: runs done / total, running, and the ETA: the LB steps left at the measured cost per
     step (finished runs of this campaign, else the running ones, else the configured estimate). A
@@ -407,7 +398,7 @@ def progress(camp: Campaign, work: Path, elapsed: float | None = None) -> str:
             done += 1
             try:
                 s = json.loads((out / "summary.json").read_text())
-                steps = _steps_run(s)
+                steps = run_het.steps_made(s)
                 if steps:
                     ran += steps * scale
                     planned_done += total

@@ -256,7 +256,11 @@ def test_faults_survived(cluster, tmp_path):
     if runs_submitted[tag_b] == 3:
         prev, last = jobs_b[1], jobs_b[2]
         ended = Path(prev["exit"])
-        assert ended.is_file() and ended.read_text().strip() == "0" and ended.stat().st_mtime < t0, (prev, said(prev["jobid"]))
+        # the restarted campaign looks for a live attempt when it submits (slurm_submit.py adopts one
+        # still queued or running), not when it starts: the second attempt ended, exit 0, before the
+        # third was submitted (never two at once), after the restart began or before it
+        assert ended.is_file() and ended.read_text().strip() == "0", (prev, said(prev["jobid"]))
+        assert ended.stat().st_mtime < last["submitted"], (prev, last, said(prev["jobid"]))
         assert not any("adopted" in ln for ln in said(prev["jobid"])), said(prev["jobid"])
         assert last["submitted"] >= t0, (last, t0)
     else:
